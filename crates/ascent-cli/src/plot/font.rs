@@ -13,7 +13,7 @@ pub const FAMILY: &str = "sans-serif";
 
 static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
-/// Registers the bundled font under [`FAMILY`]; runs once, later calls return the first result.
+/// Registers the bundled font under `FAMILY` ("sans-serif"); runs once, later calls return the first result.
 pub fn register() -> anyhow::Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {

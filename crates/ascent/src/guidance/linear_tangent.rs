@@ -14,7 +14,7 @@
 //! The frame is fixed at the epoch: at the stage's ignition (x̂ the local horizontal downrange
 //! in the launch plane, ŷ the local vertical), or at lift-off (the launch frame), which lets
 //! one law with one (a, b) span several stages. The coefficients are solved on the exact
-//! simulation by [`crate::targeting::solve_linear_tangent`]. Cutoff, as for the seed's
+//! simulation by the tangent targeting solver (`solve_linear_tangent`). Cutoff, as for the seed's
 //! explicit law, when the specific energy reaches the target orbit's (a = r_target).
 
 use nalgebra::Vector3;

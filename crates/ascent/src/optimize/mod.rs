@@ -7,7 +7,7 @@
 //! after lift-off. The dynamics are the mission's own (gravity, thrust, drag when the scenario
 //! has it).
 //!
-//! **Transcription: direct multiple shooting** ([`transcription`]). Shooting reuses the
+//! **Transcription: direct multiple shooting** (the private `transcription` module). Shooting reuses the
 //! project's integrator and equations of motion unchanged, so the optimum is a trajectory of the
 //! very simulator that then flies it; collocation would bring its own discretisation of the
 //! dynamics, with defects to reconcile with the forward propagation. Multiple rather than
