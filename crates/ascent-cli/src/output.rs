@@ -7,6 +7,7 @@ use std::path::Path;
 
 use anyhow::Context;
 use ascent::{Flight, Mission, Scenario, Summary};
+use ascent_cli::columns::{EVENT_COLUMNS, TRAJECTORY_COLUMNS};
 use ascent_cli::figures::run_figures;
 use ascent_cli::plot;
 use ascent_cli::report::{ReportFigure, report_html};
@@ -130,38 +131,7 @@ pub fn write_run(
     staged.commit()
 }
 
-/// Columns of `trajectory.csv`.
-pub const TRAJECTORY_COLUMNS: [&str; 28] = [
-    "time_s",
-    "stage",
-    "phase",
-    "event",
-    "x_m",
-    "y_m",
-    "z_m",
-    "vx_m_s",
-    "vy_m_s",
-    "vz_m_s",
-    "mass_kg",
-    "altitude_km",
-    "downrange_km",
-    "inertial_speed_m_s",
-    "ground_speed_m_s",
-    "flight_path_angle_deg",
-    "ground_flight_path_angle_deg",
-    "dynamic_pressure_pa",
-    "g_load",
-    "thrust_n",
-    "steering_angle_deg",
-    "mach",
-    "drag_n",
-    "latitude_deg",
-    "longitude_deg",
-    "north_velocity_m_s",
-    "east_velocity_m_s",
-    "down_velocity_m_s",
-];
-
+/// `trajectory.csv`: the flight's rows in the launch frame, columns [`TRAJECTORY_COLUMNS`].
 pub fn write_trajectory(
     w: &mut dyn Write,
     mission: &Mission,
@@ -174,7 +144,8 @@ pub fn write_trajectory(
         let s = row.sample;
         let r = frame.to_launch(&s.state.r);
         let v = frame.to_launch(&s.state.v);
-        let fields = [
+        // One field per column: the array's length is checked against the header's.
+        let fields: [String; TRAJECTORY_COLUMNS.len()] = [
             format!("{:.6}", s.time_s),
             s.stage.to_string(),
             s.phase.name().to_string(),
@@ -214,23 +185,13 @@ pub fn write_trajectory(
     Ok(())
 }
 
+/// `events.csv`: the timeline, columns [`EVENT_COLUMNS`].
 pub fn write_events(w: &mut dyn Write, flight: &Flight) -> anyhow::Result<()> {
     let mut csv = csv::Writer::from_writer(w);
-    csv.write_record([
-        "time_s",
-        "event",
-        "label",
-        "stage",
-        "altitude_km",
-        "inertial_speed_m_s",
-        "ground_speed_m_s",
-        "mass_kg",
-        "dynamic_pressure_pa",
-        "g_load",
-    ])?;
+    csv.write_record(EVENT_COLUMNS)?;
     for e in &flight.events {
         let s = &e.sample;
-        csv.write_record([
+        let fields: [String; EVENT_COLUMNS.len()] = [
             format!("{:.6}", s.time_s),
             e.kind.name().to_string(),
             e.label.clone(),
@@ -241,7 +202,8 @@ pub fn write_events(w: &mut dyn Write, flight: &Flight) -> anyhow::Result<()> {
             format!("{:.6}", s.state.m),
             format!("{:.6}", s.dynamic_pressure_pa),
             format!("{:.6}", s.g_load),
-        ])?;
+        ];
+        csv.write_record(&fields)?;
     }
     csv.flush()?;
     Ok(())

@@ -1,0 +1,49 @@
+//! The column headers of the CSV files a run writes, as constants: the binary writes them and
+//! the documentation test (`tests/docs_keys.rs`) checks that `docs/output.md` lists exactly
+//! these.
+
+/// Columns of `events.csv`, one row per event of the timeline.
+pub const EVENT_COLUMNS: [&str; 10] = [
+    "time_s",
+    "event",
+    "label",
+    "stage",
+    "altitude_km",
+    "inertial_speed_m_s",
+    "ground_speed_m_s",
+    "mass_kg",
+    "dynamic_pressure_pa",
+    "g_load",
+];
+
+/// Columns of `trajectory.csv`.
+pub const TRAJECTORY_COLUMNS: [&str; 28] = [
+    "time_s",
+    "stage",
+    "phase",
+    "event",
+    "x_m",
+    "y_m",
+    "z_m",
+    "vx_m_s",
+    "vy_m_s",
+    "vz_m_s",
+    "mass_kg",
+    "altitude_km",
+    "downrange_km",
+    "inertial_speed_m_s",
+    "ground_speed_m_s",
+    "flight_path_angle_deg",
+    "ground_flight_path_angle_deg",
+    "dynamic_pressure_pa",
+    "g_load",
+    "thrust_n",
+    "steering_angle_deg",
+    "mach",
+    "drag_n",
+    "latitude_deg",
+    "longitude_deg",
+    "north_velocity_m_s",
+    "east_velocity_m_s",
+    "down_velocity_m_s",
+];
