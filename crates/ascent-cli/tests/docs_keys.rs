@@ -14,6 +14,7 @@ use ascent::Outcome;
 use ascent::Summary;
 use ascent::montecarlo::{DispersedInput, Dispersion, RunOutcome, StageQuantity};
 use ascent_cli::columns::{EVENT_COLUMNS, TRAJECTORY_COLUMNS};
+use ascent_cli::figures::FIGURE_NAMES;
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -127,6 +128,15 @@ fn the_trajectory_and_event_columns_are_documented_in_order() {
         &listed("output.md", "events.csv"),
         &strings(&EVENT_COLUMNS),
         "docs/output.md, events.csv",
+    );
+}
+
+#[test]
+fn the_figures_of_a_run_are_documented_in_order() {
+    assert_documented(
+        &listed("output.md", "figures"),
+        &strings(&FIGURE_NAMES),
+        "docs/output.md, figures",
     );
 }
 
