@@ -1,5 +1,5 @@
-//! The README's guidance tables: every law on the seed vehicle to 200 km circular, and PEG
-//! against the seed's laws under stage-1 errors.
+//! The guidance tables of `docs/guidance.md`: every law on the seed vehicle to 200 km
+//! circular, and PEG against the seed's laws under stage-1 errors.
 //!
 //! `cargo run --release -p ascent --example guidance_laws`
 

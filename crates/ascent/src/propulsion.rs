@@ -98,7 +98,7 @@ pub struct EnginePreset {
     pub source: &'static str,
 }
 
-/// The built-in engines (README, "Engines").
+/// The built-in engines (`docs/model.md`, "Engines").
 pub const ENGINE_PRESETS: [EnginePreset; 3] = [
     EnginePreset {
         key: "rl10b2",

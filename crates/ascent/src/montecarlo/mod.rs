@@ -26,7 +26,7 @@ pub use statistics::{
     success_curve, wilson_interval,
 };
 
-/// The example campaign: the seed scenario with the dispersion set of the README
+/// The example campaign: the seed scenario with the dispersion set of `docs/montecarlo.md`
 /// (`examples/seed-dispersed.toml`).
 pub const SEED_DISPERSED_SCENARIO_TOML: &str =
     include_str!("../../../../examples/seed-dispersed.toml");
