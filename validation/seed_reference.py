@@ -35,6 +35,12 @@ def v_ground(y):
     return y[3:6] - V_ROT * np.array([np.cos(th), -np.sin(th), 0.0])
 
 
+def v_air(y):
+    # The air co-rotates with Mars at the vehicle's own position: v - w x r, w = (0, 0, -OMEGA)
+    # in this frame (the pad (0, R, 0) moves at (V_ROT, 0, 0)).
+    return y[3:6] - OMEGA * np.array([y[1], -y[0], 0.0])
+
+
 def gamma_ground(y):
     rh = y[:3] / np.linalg.norm(y[:3])
     vg = v_ground(y)
@@ -80,7 +86,8 @@ def fly(pitch_deg, target_km):
     c = solve_ivp(turn, (t_gt, TB1), y_gt, dense_output=True, **TOL)
     y_meco = c.y[:, -1]
 
-    # Max Q with the seed atmosphere and the ground speed under the vehicle.
+    # Max Q of stage 1 with the seed atmosphere and the air-relative speed |v - w x r| (the
+    # seed's own q, against the surface point below, is 1.1 Pa higher).
     best = (0.0, 0.0, 0.0)
     for seg in (a, b, c):
         ts = np.linspace(seg.t[0], seg.t[-1], max(2, int((seg.t[-1] - seg.t[0]) / 0.001)))
@@ -88,7 +95,7 @@ def fly(pitch_deg, target_km):
         for i, t in enumerate(ts):
             y = ys[:, i]
             h = np.linalg.norm(y[:3]) - R
-            q = 0.5 * density(h) * np.linalg.norm(v_ground(y)) ** 2
+            q = 0.5 * density(h) * np.linalg.norm(v_air(y)) ** 2
             if q > best[0]:
                 best = (q, h, t)
 

@@ -396,7 +396,7 @@ fn dynamic_pressure(d: &RunData, against: &str, x_label: &str, x: fn(&Sample) ->
     chart.series = d.by_stage(in_the_air(d), true, f);
     chart.markers.extend(max_q_marker(d, f));
     Figure::single(
-        format!("Dynamic pressure vs {against} (½ρv² with the ground-relative speed)"),
+        format!("Dynamic pressure vs {against} (½ρv² with the air speed)"),
         chart,
     )
 }
@@ -499,13 +499,13 @@ fn steering_angles(d: &RunData) -> Figure {
                 .collect(),
         ))
         .series(Series::dashed(
-            "flight-path angle, ground-relative",
+            "flight-path angle, air-relative",
             Rgb::GREEN,
-            // Undefined on the pad, where the vehicle is at rest on the ground.
+            // Undefined on the pad, where the vehicle is at rest in the air.
             runs(
                 d.ascent,
-                |s| s.ground_speed_m_s > 1.0,
-                |s| (s.time_s, deg(s.ground_flight_path_angle_rad)),
+                |s| s.air_speed_m_s > 1.0,
+                |s| (s.time_s, deg(s.air_flight_path_angle_rad)),
             ),
         ));
     chart.markers = phase_markers(d, f);
@@ -562,11 +562,11 @@ fn speed(d: &RunData) -> Figure {
         )
         .series(
             Series::line(
-                "ground-relative speed",
+                "air speed",
                 Rgb::GREEN,
                 d.ascent
                     .iter()
-                    .map(|s| (s.time_s, s.ground_speed_m_s))
+                    .map(|s| (s.time_s, s.air_speed_m_s))
                     .collect(),
             )
             .width_px(3),
@@ -584,7 +584,7 @@ fn speed(d: &RunData) -> Figure {
         Side::AboveLeft,
         Side::AboveLeft,
     );
-    Figure::single("Inertial and ground-relative speed vs time", chart)
+    Figure::single("Inertial and air speed vs time", chart)
 }
 
 fn altitude_time(d: &RunData) -> Figure {

@@ -124,7 +124,7 @@ fn summary_table(summary: &Summary) -> anyhow::Result<String> {
 fn timeline_table(flight: &Flight) -> String {
     let mut html = String::from(
         "<table id=\"timeline\">\n<tr><th>time (s)</th><th>event</th><th>stage</th>\
-         <th>altitude (km)</th><th>inertial speed (m/s)</th><th>ground speed (m/s)</th>\
+         <th>altitude (km)</th><th>inertial speed (m/s)</th><th>air speed (m/s)</th>\
          <th>mass (kg)</th></tr>\n",
     );
     for e in &flight.events {
@@ -139,7 +139,7 @@ fn timeline_table(flight: &Flight) -> String {
             s.stage,
             s.altitude_m / 1e3,
             s.inertial_speed_m_s,
-            s.ground_speed_m_s,
+            s.air_speed_m_s,
             s.state.m
         );
     }

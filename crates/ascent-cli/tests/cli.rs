@@ -43,7 +43,7 @@ fn no_arguments_runs_the_seed_and_prints_the_summary() {
             "MECO altitude           133.109 km",
         ))
         .stdout(predicate::str::contains(
-            "max dynamic pressure    295.44 Pa",
+            "max dynamic pressure    294.34 Pa",
         ));
 }
 

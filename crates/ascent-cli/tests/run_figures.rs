@@ -215,10 +215,11 @@ fn max_q_marker_sits_on_the_located_maximum_of_both_dynamic_pressure_curves() {
         run.summary.max_q_altitude_km.unwrap(),
         run.summary.max_q_time_s.unwrap(),
     );
-    // The reference: 295.4 Pa at 16.9 km, 105.6 s (not the 137 Pa the seed's text states).
-    close(q, 295.4, 0.05, "max Q vs reference");
-    close(h, 16.9, 0.05, "max-Q altitude vs reference");
-    close(t, 105.6, 0.05, "max-Q time vs reference");
+    // The reference (validation/seed_reference.py, q against the air at the vehicle): 294.34 Pa
+    // at 16.84 km, 105.45 s (not the 137 Pa the seed's text states).
+    close(q, 294.34, 0.01, "max Q vs reference");
+    close(h, 16.84, 0.01, "max-Q altitude vs reference");
+    close(t, 105.45, 0.01, "max-Q time vs reference");
     for (name, x) in [
         ("dynamic_pressure_altitude", h),
         ("dynamic_pressure_time", t),
@@ -228,7 +229,7 @@ fn max_q_marker_sits_on_the_located_maximum_of_both_dynamic_pressure_curves() {
         close(m.x, x, 1e-12, name);
         close(m.y, q, 1e-12, name);
         assert!(
-            m.callout.as_ref().unwrap().text.contains("295.4 Pa"),
+            m.callout.as_ref().unwrap().text.contains("294.3 Pa"),
             "{name}"
         );
         // The located maximum bounds the sampled curve and is within 0.05 Pa of its top

@@ -188,7 +188,8 @@ impl Body {
 
     /// Inertial velocity of the surface point below `r`: ω × r_s with r_s the foot of the
     /// ellipsoid normal through `r` (on a sphere R r̂) (m/s). This is the seed's "surface velocity
-    /// under the vehicle", which ground-relative quantities subtract.
+    /// under the vehicle", which only the seed's gravity-turn law subtracts
+    /// ([`crate::guidance::seed`]); every air quantity uses [`Body::air_relative_velocity`].
     pub fn surface_velocity_below(&self, r: &Vector3<f64>) -> Vector3<f64> {
         self.angular_velocity().cross(&self.surface_point_below(r))
     }
@@ -196,6 +197,23 @@ impl Body {
     /// Velocity of the co-rotating atmosphere at `r`: ω × r (m/s).
     pub fn atmosphere_velocity(&self, r: &Vector3<f64>) -> Vector3<f64> {
         self.angular_velocity().cross(r)
+    }
+
+    /// Velocity relative to the rotating planet at PCI position `r` of inertial velocity `v`:
+    /// v − ω × r (m/s), the kinematic velocity in the planet-fixed frame (the NED columns).
+    #[inline]
+    pub fn planet_relative_velocity(&self, r: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+        v - self.atmosphere_velocity(r)
+    }
+
+    /// The one air-relative velocity, v − v_air(r) (m/s): the air co-rotates with the planet at
+    /// the vehicle's own position, v_air = ω × r (still air). Dynamic pressure, Mach number,
+    /// drag, the throttle's Q limit and the air speed and air flight-path angle columns all
+    /// take it from here, so that a wind, added to v_air here, reaches every one of them.
+    /// Without wind it is [`Body::planet_relative_velocity`].
+    #[inline]
+    pub fn air_relative_velocity(&self, r: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+        self.planet_relative_velocity(r, v)
     }
 
     /// Rotation angle of the body at time `t` (rad).

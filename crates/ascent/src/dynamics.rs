@@ -109,7 +109,7 @@ impl AirLoad {
         if air.density_kg_m3 == 0.0 {
             return AirLoad::NONE;
         }
-        let v_rel = state.v - body.atmosphere_velocity(&state.r);
+        let v_rel = body.air_relative_velocity(&state.r, &state.v);
         let speed = v_rel.norm();
         let mach = if air.speed_of_sound_m_s > 0.0 {
             speed / air.speed_of_sound_m_s

@@ -149,7 +149,7 @@ impl Body {
     /// Velocity relative to the rotating planet, v − ω × r, in North-East-Down components at the
     /// vehicle's position (m/s): what a flight simulator of the planet-fixed frame reports.
     pub fn velocity_ned(&self, r: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
-        self.ned_rotation(r) * (v - self.angular_velocity().cross(r))
+        self.ned_rotation(r) * self.planet_relative_velocity(r, v)
     }
 
     /// PCI velocity at PCI position `r` of a velocity given relative to the planet in NED

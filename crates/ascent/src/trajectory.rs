@@ -1,11 +1,14 @@
 //! Derived flight quantities and the trajectory as recorded samples.
 //!
-//! Ground-relative quantities follow the seed: the ground velocity is the inertial velocity
-//! minus the velocity of the surface point directly below the vehicle, ω × r_surface; dynamic
-//! pressure is ½ ρ |v_ground|²; downrange is the surface distance from the launch site, which
-//! rotates with the body (on a sphere the arc R·Δθ, on an ellipsoid the geodesic). Position is
-//! also reported geodetically (latitude, longitude, height on the reference ellipsoid) with the
-//! velocity relative to the rotating planet, v − ω × r, in North-East-Down components.
+//! Air-relative quantities use the one air-relative velocity of
+//! [`Body::air_relative_velocity`], v − ω × r at the vehicle (the air co-rotating with the
+//! planet where the vehicle is): air speed, air flight-path angle, dynamic pressure
+//! ½ ρ |v_air|², Mach number and drag. Downrange is the surface distance from the launch site,
+//! which rotates with the body (on a sphere the arc R·Δθ, on an ellipsoid the geodesic).
+//! Position is also reported geodetically (latitude, longitude, height on the reference
+//! ellipsoid) with the velocity relative to the rotating planet, v − ω × r, in North-East-Down
+//! components. (The seed's own ground velocity, against the surface point below the vehicle,
+//! lives only inside its gravity-turn law, [`crate::guidance::seed`].)
 
 use nalgebra::Vector3;
 
@@ -35,11 +38,13 @@ pub struct Sample {
     pub velocity_ned_m_s: Vector3<f64>,
     pub downrange_m: f64,
     pub inertial_speed_m_s: f64,
-    pub ground_speed_m_s: f64,
+    /// Speed relative to the air, |v − ω × r| (m/s).
+    pub air_speed_m_s: f64,
     /// Inertial flight-path angle above the local horizon (rad).
     pub flight_path_angle_rad: f64,
-    /// Ground-relative flight-path angle above the local horizon (rad).
-    pub ground_flight_path_angle_rad: f64,
+    /// Flight-path angle of the air-relative velocity above the local horizon (rad).
+    pub air_flight_path_angle_rad: f64,
+    /// ½ ρ(h) |v_air|² (Pa).
     pub dynamic_pressure_pa: f64,
     /// Non-gravitational acceleration over standard gravity (thrust / m / g₀ without drag).
     pub g_load: f64,
@@ -66,17 +71,17 @@ pub struct Observables<'a> {
 }
 
 impl Observables<'_> {
-    /// Velocity relative to the ground below (m/s), the seed's v_gr.
-    pub fn ground_velocity(&self, state: &State) -> Vector3<f64> {
-        state.v - self.body.surface_velocity_below(&state.r)
+    /// Velocity relative to the air (m/s): [`Body::air_relative_velocity`].
+    pub fn air_velocity(&self, state: &State) -> Vector3<f64> {
+        self.body.air_relative_velocity(&state.r, &state.v)
     }
 
-    /// Dynamic pressure ½ ρ(h) |v_gr|² (Pa).
+    /// Dynamic pressure ½ ρ(h) |v_air|² (Pa).
     pub fn dynamic_pressure_pa(&self, state: &State) -> f64 {
         let rho = self
             .atmosphere
             .density_kg_m3(self.body.altitude_m(&state.r));
-        0.5 * rho * self.ground_velocity(state).norm_squared()
+        0.5 * rho * self.air_velocity(state).norm_squared()
     }
 
     /// Mach number and drag at a state.
@@ -118,7 +123,7 @@ impl Observables<'_> {
         thrust: Option<(Vector3<f64>, Steering)>,
     ) -> Sample {
         let r_hat = state.r.normalize();
-        let v_gr = self.ground_velocity(state);
+        let v_air = self.air_velocity(state);
         let above_horizon = |x: &Vector3<f64>| {
             let n = x.norm();
             if n == 0.0 {
@@ -144,9 +149,9 @@ impl Observables<'_> {
             velocity_ned_m_s: self.body.velocity_ned(&state.r, &state.v),
             downrange_m: self.downrange_m(t, &state.r),
             inertial_speed_m_s: state.v.norm(),
-            ground_speed_m_s: v_gr.norm(),
+            air_speed_m_s: v_air.norm(),
             flight_path_angle_rad: above_horizon(&state.v),
-            ground_flight_path_angle_rad: above_horizon(&v_gr),
+            air_flight_path_angle_rad: above_horizon(&v_air),
             dynamic_pressure_pa: self.dynamic_pressure_pa(state),
             g_load: thrust_n / state.m / self.standard_gravity_m_s2,
             thrust_n,

@@ -141,3 +141,47 @@ fn atmos_09_ballistic_sphere_with_drag_is_inside_the_simulators_band() {
         },
     );
 }
+
+#[test]
+fn atmos_09_air_speed_and_dynamic_pressure_are_the_ones_behind_the_drag() {
+    // The air co-rotates with the Earth at the sphere (still air): the air speed column is the
+    // speed relative to the rotating Earth, inside the six simulators' band at 30 s, and the
+    // dynamic pressure column is the q of the drag, |D| = q S C_D (C_D = 0.1, S of the case).
+    let mission = Scenario::from_toml(include_str!("../../../examples/nesc-atmos-09.toml"))
+        .unwrap()
+        .to_mission()
+        .unwrap();
+    let flight = mission.fly(&mission.full_run()).unwrap();
+    let points = ensemble(include_str!("data/nesc-atmos-09.csv"));
+    let p30 = points.iter().find(|p| p.t_s == 30.0).unwrap();
+    let s30 = flight
+        .samples
+        .iter()
+        .find(|s| (s.time_s - 30.0).abs() < 1e-9)
+        .unwrap();
+    // The band widened by the 0.01 m/s of the case's own band check (this is 0.05 mm/s above
+    // the highest simulator); the speed against the surface point below lay outside the band.
+    agrees(
+        "air speed (m/s)",
+        30.0,
+        s30.air_speed_m_s,
+        p30.speed,
+        0.01,
+        true,
+    );
+    assert!((s30.air_speed_m_s - s30.velocity_ned_m_s.norm()).abs() < 1e-9);
+    let area_m2 = 0.018241465452480003;
+    let mut checked = 0;
+    for s in flight.samples.iter().filter(|s| s.drag_n > 0.0) {
+        let q_behind_drag = s.drag_n / (area_m2 * 0.1);
+        assert!(
+            (s.dynamic_pressure_pa - q_behind_drag).abs() <= 1e-12 * q_behind_drag,
+            "t = {}: q {} Pa, drag / (S C_D) {} Pa",
+            s.time_s,
+            s.dynamic_pressure_pa,
+            q_behind_drag
+        );
+        checked += 1;
+    }
+    assert!(checked >= 300, "{checked} samples with drag");
+}

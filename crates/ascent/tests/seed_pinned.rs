@@ -9,6 +9,7 @@
 //! (angles and near-zero components against the scale of their vector).
 
 use ascent::Scenario;
+use ascent::atmosphere::Atmosphere;
 
 const REL: f64 = 1e-9;
 
@@ -80,9 +81,12 @@ fn seed_summary_is_pinned_to_1e_9() {
         ),
         ("max_g", Some(s.max_g), 1.3002729358971299),
         ("max_g_time_s", Some(s.max_g_time_s), 332.7000000000001),
-        ("max_q_pa", s.max_q_pa, 295.4376324319916),
-        ("max_q_altitude_km", s.max_q_altitude_km, 16.88444614755362),
-        ("max_q_time_s", s.max_q_time_s, 105.57910087063703),
+        // Max Q against the air at the vehicle, v − ω × r (re-pinned when dynamic pressure
+        // moved off the seed's surface-point velocity; seed_reference.rs checks it against the
+        // independent SciPy reference to 0.01 Pa).
+        ("max_q_pa", s.max_q_pa, 294.34213328806004),
+        ("max_q_altitude_km", s.max_q_altitude_km, 16.842767547178546),
+        ("max_q_time_s", s.max_q_time_s, 105.44567509887625),
         ("drag_loss_m_s", Some(s.drag_loss_m_s), 0.0),
         ("inclination_deg", Some(s.inclination_deg), 0.0),
         ("pitch_deg", s.pitch_deg, 4.35),
@@ -142,16 +146,35 @@ fn seed_trajectory_is_pinned_to_1e_9() {
     let end = at(6500.0);
     assert_rel("final altitude", end.altitude_m, 199174.36893715197, 0.0);
     assert_rel("final downrange", end.downrange_m, -2593371.176573261, 0.0);
+    // The air-relative figures, |v − ω × r| and ½ ρ |v − ω × r|², follow from the pinned state:
+    // computed here from the pinned vectors, and pinned themselves.
+    let omega = 2.0 * std::f64::consts::PI / 88_560.0;
+    let air_speed = |r: [f64; 3], v: [f64; 3]| {
+        // ω × r with ω = ω ẑ (PCI).
+        let (ax, ay) = (v[0] + omega * r[1], v[1] - omega * r[0]);
+        (ax * ax + ay * ay + v[2] * v[2]).sqrt()
+    };
+    let (r_end, v_end) = (cases[1].1, cases[1].2);
     assert_rel(
-        "final ground speed",
-        end.ground_speed_m_s,
-        3210.8316216590742,
+        "final air speed from the pinned state",
+        end.air_speed_m_s,
+        air_speed(r_end, v_end),
+        0.0,
+    );
+    assert_rel("final air speed", end.air_speed_m_s, 3196.700535775562, 0.0);
+    let s100 = at(100.0);
+    let (r100, v100) = (cases[0].1, cases[0].2);
+    let rho = mission.atmosphere.density_kg_m3(s100.altitude_m);
+    assert_rel(
+        "dynamic pressure at 100 s from the pinned state",
+        s100.dynamic_pressure_pa,
+        0.5 * rho * air_speed(r100, v100).powi(2),
         0.0,
     );
     assert_rel(
         "dynamic pressure at 100 s",
-        at(100.0).dynamic_pressure_pa,
-        293.71867121400226,
+        s100.dynamic_pressure_pa,
+        292.7093029563273,
         0.0,
     );
 }

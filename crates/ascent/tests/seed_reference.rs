@@ -9,7 +9,7 @@
 //!
 //! Tolerances are the ones the project promises: SECO time ±0.01 s, SECO mass ±0.1 kg,
 //! periapsis and apoapsis ±0.01 km, e ±2e-6, Δv ±0.1 m/s, MECO altitude ±0.01 km and speed
-//! ±0.01 m/s, max Q ±1 Pa (altitude ±0.2 km, time ±0.5 s), max g ±0.001.
+//! ±0.01 m/s, max Q ±0.01 Pa (altitude ±0.01 km, time ±0.01 s), max g ±0.001. Dynamic pressure is ½ ρ |v − ω × r|², against the air at the vehicle.
 
 use ascent::{FlyOptions, Outcome, Scenario, Summary};
 
@@ -52,9 +52,12 @@ fn seed_case_reproduces_the_reference_table() {
     assert_close("apoapsis", s.apoapsis_altitude_km, 203.103, 0.01);
     assert_close("eccentricity", Some(s.eccentricity), 8.630e-4, 2e-6);
     assert_close("delta-v", Some(s.delta_v_m_s), 4250.03, 0.1);
-    assert_close("max Q", s.max_q_pa, 295.4, 1.0);
-    assert_close("max Q altitude", s.max_q_altitude_km, 16.9, 0.2);
-    assert_close("max Q time", s.max_q_time_s, 105.6, 0.5);
+    // Max Q against the air co-rotating at the vehicle, v − ω × r (`validation/seed_reference.py`
+    // prints 294.342 Pa at 16.8429 km, 105.446 s; the seed's own q, against the surface point
+    // below, was 295.44 Pa at 16.88 km, 105.58 s).
+    assert_close("max Q", s.max_q_pa, 294.34, 0.01);
+    assert_close("max Q altitude", s.max_q_altitude_km, 16.84, 0.01);
+    assert_close("max Q time", s.max_q_time_s, 105.45, 0.01);
     assert_close("max g", Some(s.max_g), 1.300, 0.001);
     // The seed: "Required v = 3450.993200".
     assert_close(
@@ -95,9 +98,9 @@ const REFERENCES: [Reference; 6] = [
         gravity_turn_time_s: 15.119607426087901,
         meco_altitude_km: 133.10858966359635,
         meco_speed_m_s: 2480.78466461076,
-        max_q_pa: 295.43763241882806,
-        max_q_altitude_km: 16.884415898509324,
-        max_q_time_s: 105.57900408595368,
+        max_q_pa: 294.3421332697115,
+        max_q_altitude_km: 16.842870076446793,
+        max_q_time_s: 105.44600350275287,
         seco_time_s: 546.1746588918874,
         seco_mass_kg: 32684.01941554588,
         seco_altitude_km: 200.91844183254895,
@@ -115,9 +118,9 @@ const REFERENCES: [Reference; 6] = [
         gravity_turn_time_s: 15.145083071755037,
         meco_altitude_km: 145.88251582555054,
         meco_speed_m_s: 2431.6831831507834,
-        max_q_pa: 284.73756679363476,
-        max_q_altitude_km: 16.337270418843254,
-        max_q_time_s: 103.17661447630901,
+        max_q_pa: 283.7599037565461,
+        max_q_altitude_km: 16.297715133602733,
+        max_q_time_s: 103.05061371570226,
         seco_time_s: 584.4901691175227,
         seco_mass_kg: 30835.68583611683,
         seco_altitude_km: 200.85431933747464,
@@ -135,9 +138,9 @@ const REFERENCES: [Reference; 6] = [
         gravity_turn_time_s: 15.082083193304626,
         meco_altitude_km: 109.87939405508573,
         meco_speed_m_s: 2565.5180975551284,
-        max_q_pa: 320.15564735010116,
-        max_q_altitude_km: 18.125206216819585,
-        max_q_time_s: 111.12966283517615,
+        max_q_pa: 318.82093395015335,
+        max_q_altitude_km: 18.081549956184347,
+        max_q_time_s: 110.98766197820878,
         seco_time_s: 648.7,
         seco_mass_kg: 27738.214711482226,
         seco_altitude_km: 250.75879192619072,
@@ -155,9 +158,9 @@ const REFERENCES: [Reference; 6] = [
         gravity_turn_time_s: 15.103872949132217,
         meco_altitude_km: 124.08267025928897,
         meco_speed_m_s: 2514.3479784569067,
-        max_q_pa: 304.1254562085191,
-        max_q_altitude_km: 17.32330188430799,
-        max_q_time_s: 107.52620092751758,
+        max_q_pa: 302.941279349318,
+        max_q_altitude_km: 17.280717079984026,
+        max_q_time_s: 107.38920044134505,
         seco_time_s: 564.3221742450942,
         seco_mass_kg: 31808.586416924445,
         seco_altitude_km: 150.82906927708163,
@@ -175,9 +178,9 @@ const REFERENCES: [Reference; 6] = [
         gravity_turn_time_s: 15.190755326142778,
         meco_altitude_km: 164.2360619670511,
         meco_speed_m_s: 2357.198231736157,
-        max_q_pa: 271.9855750291063,
-        max_q_altitude_km: 15.673201338196174,
-        max_q_time_s: 100.29708895305387,
+        max_q_pa: 271.1647364925594,
+        max_q_altitude_km: 15.63726403852133,
+        max_q_time_s: 100.18308850615863,
         seco_time_s: 648.7,
         seco_mass_kg: 27738.214711482236,
         seco_altitude_km: 200.47702102990914,
@@ -195,9 +198,9 @@ const REFERENCES: [Reference; 6] = [
         gravity_turn_time_s: 15.040683616534901,
         meco_altitude_km: 76.0156273975838,
         meco_speed_m_s: 2680.8391169150386,
-        max_q_pa: 376.40252122244107,
-        max_q_altitude_km: 20.98330164615484,
-        max_q_time_s: 124.38313673278206,
+        max_q_pa: 374.6331186715576,
+        max_q_altitude_km: 20.943450985888486,
+        max_q_time_s: 124.2461361650503,
         seco_time_s: 648.7,
         seco_mass_kg: 27738.21471148224,
         seco_altitude_km: 200.19087751384498,
@@ -237,14 +240,15 @@ fn other_pitch_angles_and_targets_match_the_independent_reference() {
             0.01,
         );
         check("MECO speed", s.meco_speed_m_s, r.meco_speed_m_s, 0.01);
-        check("max Q", s.max_q_pa, r.max_q_pa, 1.0);
+        // The reference samples q every 1 ms: 0.01 Pa, km and s hold with room.
+        check("max Q", s.max_q_pa, r.max_q_pa, 0.01);
         check(
             "max Q altitude",
             s.max_q_altitude_km,
             r.max_q_altitude_km,
-            0.2,
+            0.01,
         );
-        check("max Q time", s.max_q_time_s, r.max_q_time_s, 0.5);
+        check("max Q time", s.max_q_time_s, r.max_q_time_s, 0.01);
         check("SECO time", s.seco_time_s, r.seco_time_s, 0.01);
         check("SECO mass", s.seco_mass_kg, r.seco_mass_kg, 0.1);
         check(

@@ -203,7 +203,7 @@ fn the_vehicle_on_the_pad_moves_with_the_surface() {
     let pad = &flight.samples[0];
     assert_eq!(pad.time_s, 0.0);
     assert!((pad.inertial_speed_m_s - 240.95).abs() < 0.005);
-    assert!(pad.ground_speed_m_s < 1e-9);
+    assert!(pad.air_speed_m_s < 1e-9);
     assert!(pad.altitude_m.abs() < 1e-9);
 }
 

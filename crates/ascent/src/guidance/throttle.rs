@@ -20,11 +20,12 @@
 //! (holding q at its limit needs that, since q rises through it at full thrust) and lets go
 //! continuously, when full thrust no longer raises q.
 //!
-//! With q = ½ ρ(h) |v_g|² and v_g = v − ω × (R r̂) the ground-relative velocity (the seed's,
-//! as the recorded dynamic pressure uses), the hold throttle solves, linear in the throttle u,
+//! With q = ½ ρ(h) |v_a|² and v_a = v − ω × r the air-relative velocity
+//! ([`crate::body::Body::air_relative_velocity`], as the recorded dynamic pressure uses), whose
+//! rate is dv_a/dt = dv/dt − ω × v, the hold throttle solves, linear in the throttle u,
 //!
 //! ```text
-//! dq/dt = ½ ρ'(h) ḣ |v_g|² + ρ v_g · (g + D/m − ω × R dr̂/dt + u F/m t̂) = −k (q − q_max)
+//! dq/dt = ½ ρ'(h) ḣ |v_a|² + ρ v_a · (g + D/m − ω × v + u F/m t̂) = −k (q − q_max)
 //! ```
 //!
 //! with ρ'(h) by central differences (the atmosphere models give density only) and k a small
@@ -131,14 +132,14 @@ impl ThrottleLimited {
         }
     }
 
-    /// Dynamic pressure ½ ρ(h) |v_g|² (Pa).
+    /// Dynamic pressure ½ ρ(h) |v_a|² (Pa), v_a the air-relative velocity.
     fn dynamic_pressure_pa(&self, state: &State, ctx: &FlightContext) -> f64 {
-        let v_g = state.v - ctx.body.surface_velocity_below(&state.r);
+        let v_a = ctx.body.air_relative_velocity(&state.r, &state.v);
         0.5 * self
             .env
             .atmosphere
             .density_kg_m3(ctx.body.altitude_m(&state.r))
-            * v_g.norm_squared()
+            * v_a.norm_squared()
     }
 
     /// The throttle that holds dq/dt = −k (q − q_max) along `direction` (module documentation);
@@ -157,16 +158,11 @@ impl ThrottleLimited {
         let drho_dh = (air.density_kg_m3(h + DENSITY_STEP_M)
             - air.density_kg_m3(h - DENSITY_STEP_M))
             / (2.0 * DENSITY_STEP_M);
-        let r = state.r.norm();
-        let r_hat = state.r / r;
-        let v_g = state.v - body.surface_velocity_below(&state.r);
+        let r_hat = state.r.normalize();
+        let v_a = body.air_relative_velocity(&state.r, &state.v);
         let climb = r_hat.dot(&state.v);
-        let r_hat_dot = (state.v - climb * r_hat) / r;
-        // d/dt of the surface point below, R r̂: exact on a sphere; on an ellipsoid the change
-        // of the foot point's radius with latitude is neglected.
-        let surface_accel = body
-            .angular_velocity()
-            .cross(&(body.surface_point_below(&state.r).norm() * r_hat_dot));
+        // d/dt of the air's velocity ω × r at the moving vehicle: ω × v.
+        let air_accel = body.angular_velocity().cross(&state.v);
         let drag = self
             .env
             .aerodynamics
@@ -179,10 +175,10 @@ impl ThrottleLimited {
                 .force(body, state)
                     / state.m
             });
-        let q = 0.5 * rho * v_g.norm_squared();
-        let free = 0.5 * drho_dh * climb * v_g.norm_squared()
-            + rho * v_g.dot(&(body.gravity(&state.r) + drag - surface_accel));
-        let per_throttle = rho * ctx.stage().thrust_n() / state.m * v_g.dot(direction);
+        let q = 0.5 * rho * v_a.norm_squared();
+        let free = 0.5 * drho_dh * climb * v_a.norm_squared()
+            + rho * v_a.dot(&(body.gravity(&state.r) + drag - air_accel));
+        let per_throttle = rho * ctx.stage().thrust_n() / state.m * v_a.dot(direction);
         if per_throttle <= 0.0 {
             return f64::INFINITY;
         }
