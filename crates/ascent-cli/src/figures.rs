@@ -348,18 +348,31 @@ fn g_load(d: &RunData) -> Figure {
         .legend(Some(LegendPosition::UpperLeft));
     chart.series = d.by_stage(d.ascent, false, |s| (s.time_s, s.g_load));
     let (g, t) = d.flight.max_g;
-    chart.markers.push(
-        Marker::new(MAX_G, (t, g), Rgb::RED)
-            .shape(Shape::Diamond)
-            .callout(format!("max {g:.3} g at {t:.1} s"), Side::Left),
-    );
+    // No peak to mark without thrust (a vehicle without stages).
+    if g > 0.0 {
+        chart.markers.push(
+            Marker::new(MAX_G, (t, g), Rgb::RED)
+                .shape(Shape::Diamond)
+                .callout(format!("max {g:.3} g at {t:.1} s"), Side::Left),
+        );
+    }
     Figure::single("g-load vs time", chart)
+}
+
+/// The max Q the figures mark: the powered ascent's, or for a vehicle without stages the
+/// flight's.
+fn shown_max_q<'a>(d: &RunData<'a>) -> Option<&'a Sample> {
+    if d.stages > 0 {
+        d.flight.max_q.as_ref()
+    } else {
+        d.flight.unpowered_max_q.as_ref()
+    }
 }
 
 /// Samples while the air is thick enough to matter: up to the last one with more than 0.1 %
 /// of max Q, plus a quarter of that span; the whole ascent in vacuum.
 fn in_the_air<'a>(d: &RunData<'a>) -> &'a [Sample] {
-    let Some(max_q) = &d.flight.max_q else {
+    let Some(max_q) = shown_max_q(d) else {
         return d.ascent;
     };
     let threshold = 1e-3 * max_q.dynamic_pressure_pa;
@@ -374,7 +387,7 @@ fn in_the_air<'a>(d: &RunData<'a>) -> &'a [Sample] {
 }
 
 fn max_q_marker(d: &RunData, f: impl Fn(&Sample) -> (f64, f64)) -> Option<Marker> {
-    d.flight.max_q.as_ref().map(|s| {
+    shown_max_q(d).map(|s| {
         Marker::new(MAX_Q, f(s), Rgb::PINK).callout(
             format!(
                 "max Q {:.1} Pa at {:.1} km, {:.1} s",

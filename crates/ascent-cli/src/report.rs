@@ -79,20 +79,30 @@ fn outcome_in_words(summary: &Summary) -> String {
             dr = summary.drag_loss_m_s,
         );
     }
-    let _ = write!(
-        s,
-        " Peak g-load {:.2} at {:.1} s",
-        summary.max_g, summary.max_g_time_s
-    );
-    match (
-        summary.max_q_pa,
-        summary.max_q_altitude_km,
-        summary.max_q_time_s,
-    ) {
+    // A vehicle without stages has no g-load and no ascent: its max Q is the flight's.
+    let powered = summary.max_g > 0.0;
+    if powered {
+        let _ = write!(
+            s,
+            " Peak g-load {:.2} at {:.1} s;",
+            summary.max_g, summary.max_g_time_s
+        );
+    }
+    let (q, h, t, during) = match summary.max_q_pa {
+        Some(q) => (Some(q), summary.max_q_altitude_km, summary.max_q_time_s, ""),
+        None if !powered => (
+            summary.unpowered_max_q_pa,
+            summary.unpowered_max_q_altitude_km,
+            summary.unpowered_max_q_time_s,
+            " (unpowered flight)",
+        ),
+        None => (None, None, None, ""),
+    };
+    match (q, h, t) {
         (Some(q), Some(h), Some(t)) => {
-            let _ = write!(s, "; max Q {q:.1} Pa at {h:.1} km, {t:.1} s.");
+            let _ = write!(s, " max Q {q:.1} Pa at {h:.1} km, {t:.1} s{during}.");
         }
-        _ => s.push_str("; no dynamic pressure (no atmosphere)."),
+        _ => s.push_str(" no dynamic pressure (no atmosphere)."),
     }
     s
 }

@@ -102,11 +102,18 @@ pub struct Flight {
     pub orbit: Orbit,
     /// Where the Δv went, from lift-off to the end of powered flight.
     pub budget: DeltaVBudget,
-    /// Largest g-load and its time (s).
+    /// Largest g-load of the powered ascent and its time (s); (0, 0) for a vehicle without
+    /// stages.
     pub max_g: (f64, f64),
-    /// The state at the located maximum of dynamic pressure, if there was any air.
+    /// The state at the located maximum of dynamic pressure of the powered ascent (lift-off to
+    /// the last cutoff or burnout, coasts between stages included), if there was any air.
     pub max_q: Option<Sample>,
-    /// Located maxima of drag, Mach number and drag-to-thrust ratio; `None` without drag.
+    /// The state at the located maximum of dynamic pressure after the powered ascent (the coast
+    /// after cutoff, the fall after a failed ascent) or, for a vehicle without stages, of the
+    /// whole flight; `None` where it stayed zero.
+    pub unpowered_max_q: Option<Sample>,
+    /// Located maxima of drag, Mach number and drag-to-thrust ratio of the powered ascent;
+    /// `None` without drag.
     pub aero: Option<AeroPeaks>,
     pub stats: ode::Stats,
 }

@@ -850,6 +850,7 @@ impl Mission {
             },
             max_g: log.max_g.unwrap_or((0.0, 0.0)),
             max_q: log.max_q,
+            unpowered_max_q: log.unpowered_max_q,
             aero: log.aero,
             stats: log.stats,
         })

@@ -1,6 +1,12 @@
 //! What the flight records while it integrates: samples on the output grid, the Δv
 //! quadrature, the g-load maximum, and the located maxima of dynamic pressure and, when drag is
 //! on, of drag, Mach number and drag-to-thrust ratio.
+//!
+//! The maxima are of the powered ascent: from lift-off to the last cutoff or burnout, coasts
+//! between stages included, which are the segments that count in the Δv budget
+//! (`in_budget`). What happens after it (the coast after cutoff, the fall after a failed
+//! ascent, the whole flight of a vehicle without stages) has its own maximum of dynamic
+//! pressure, [`FlightLog::unpowered_max_q`], and no other peak.
 
 use crate::dynamics::{EquationsOfMotion, STATE_DIM, State};
 use crate::flight::{AeroPeaks, DeltaVBudget, EventKind, FlightEvent};
@@ -252,10 +258,14 @@ pub(crate) struct FlightLog {
     pub samples: Vec<Sample>,
     pub stats: ode::Stats,
     pub budget: DeltaVBudget,
-    /// Largest g-load and its time.
+    /// Largest g-load of the powered ascent and its time.
     pub max_g: Option<(f64, f64)>,
+    /// Located maximum of dynamic pressure of the powered ascent.
     pub max_q: Option<Sample>,
-    /// Air-load maxima, when drag is on.
+    /// Located maximum of dynamic pressure of the unpowered flight after the ascent (or of a
+    /// vehicle without stages).
+    pub unpowered_max_q: Option<Sample>,
+    /// Air-load maxima of the powered ascent, when drag is on.
     pub aero: Option<AeroPeaks>,
 }
 
@@ -281,18 +291,23 @@ impl FlightLog {
         });
     }
 
-    /// Adds a finished segment's record.
+    /// Adds a finished segment's record: its peaks count for the ascent when the segment is
+    /// part of it (`in_budget`), else only its dynamic pressure, as the unpowered maximum.
     pub(crate) fn absorb(&mut self, rec: SegmentRecorder) {
-        if let Some(q) = rec.max_q_sample()
-            && self
-                .max_q
-                .as_ref()
-                .is_none_or(|m| q.dynamic_pressure_pa > m.dynamic_pressure_pa)
-        {
-            self.max_q = Some(q);
-        }
+        let ascent = rec.in_budget;
+        let q_peak = if ascent {
+            &mut self.max_q
+        } else {
+            &mut self.unpowered_max_q
+        };
+        keep_larger(q_peak, rec.max_q_sample(), |s| s.dynamic_pressure_pa);
         if let Some([drag, mach, ratio]) = rec.air_peak_samples() {
             let aero = self.aero.get_or_insert_with(AeroPeaks::default);
+            let (drag, mach, ratio) = if ascent {
+                (drag, mach, ratio)
+            } else {
+                (None, None, None)
+            };
             keep_larger(&mut aero.max_drag, drag, |s| s.drag_n);
             keep_larger(&mut aero.max_mach, mach, |s| s.mach.unwrap_or(0.0));
             keep_larger(
@@ -306,7 +321,7 @@ impl FlightLog {
         b.gravity_loss_m_s += r.gravity_loss_m_s;
         b.steering_loss_m_s += r.steering_loss_m_s;
         b.drag_loss_m_s += r.drag_loss_m_s;
-        if rec.max_g.0.is_finite() && self.max_g.is_none_or(|(g, _)| rec.max_g.0 > g) {
+        if ascent && rec.max_g.0.is_finite() && self.max_g.is_none_or(|(g, _)| rec.max_g.0 > g) {
             self.max_g = Some(rec.max_g);
         }
         self.samples.extend(rec.samples);

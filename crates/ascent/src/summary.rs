@@ -49,16 +49,20 @@ pub struct Summary {
     pub eccentricity: f64,
     pub semi_major_axis_km: f64,
     pub inclination_deg: f64,
+    /// Largest thrust / mass / g₀ of the powered ascent (0 for a vehicle without stages).
     pub max_g: f64,
     pub max_g_time_s: f64,
+    /// Located maximum of dynamic pressure ½ ρ |v − ω × r|² of the powered ascent (lift-off to
+    /// the last cutoff or burnout, coasts between stages included); `null` in vacuum or for a
+    /// vehicle without stages.
     pub max_q_pa: Option<f64>,
     pub max_q_altitude_km: Option<f64>,
     pub max_q_time_s: Option<f64>,
-    /// Located maximum of the drag force (N); `null` without drag.
+    /// Located maximum of the drag force (N) of the powered ascent; `null` without drag.
     pub max_drag_n: Option<f64>,
     pub max_drag_altitude_km: Option<f64>,
     pub max_drag_time_s: Option<f64>,
-    /// Located maximum Mach number against the air; `null` without drag.
+    /// Located maximum Mach number against the air of the powered ascent; `null` without drag.
     pub max_mach: Option<f64>,
     pub max_mach_altitude_km: Option<f64>,
     pub max_mach_time_s: Option<f64>,
@@ -88,12 +92,18 @@ pub struct Summary {
     pub end_latitude_deg: f64,
     pub end_longitude_deg: f64,
     pub end_relative_speed_m_s: f64,
+    /// Located maximum of dynamic pressure after the powered ascent (the coast after cutoff,
+    /// the fall after a failed ascent) or, for a vehicle without stages, of the whole flight;
+    /// `null` where it stayed zero or the run ends at cutoff.
+    pub unpowered_max_q_pa: Option<f64>,
+    pub unpowered_max_q_altitude_km: Option<f64>,
+    pub unpowered_max_q_time_s: Option<f64>,
 }
 
 impl Summary {
     /// The keys of the serialised summary, in order: the columns of tables with one summary
     /// per row (sweeps, Monte Carlo). A test checks this against the serialisation.
-    pub const KEYS: [&'static str; 53] = [
+    pub const KEYS: [&'static str; 56] = [
         "scenario",
         "outcome",
         "reached_orbit",
@@ -147,6 +157,9 @@ impl Summary {
         "end_latitude_deg",
         "end_longitude_deg",
         "end_relative_speed_m_s",
+        "unpowered_max_q_pa",
+        "unpowered_max_q_altitude_km",
+        "unpowered_max_q_time_s",
     ];
 }
 
@@ -244,6 +257,9 @@ impl Flight {
             end_latitude_deg: last_figure(|s| s.latitude_rad.to_degrees()),
             end_longitude_deg: last_figure(|s| s.longitude_rad.to_degrees()),
             end_relative_speed_m_s: last_figure(|s| s.velocity_ned_m_s.norm()),
+            unpowered_max_q_pa: self.unpowered_max_q.as_ref().map(|s| s.dynamic_pressure_pa),
+            unpowered_max_q_altitude_km: self.unpowered_max_q.as_ref().map(|s| s.altitude_m / 1e3),
+            unpowered_max_q_time_s: self.unpowered_max_q.as_ref().map(|s| s.time_s),
         }
     }
 }

@@ -359,3 +359,63 @@ fn the_result_converges_with_the_tolerance() {
         1e-5,
     );
 }
+
+#[test]
+fn a_failed_ascent_reports_the_max_q_of_its_powered_flight() {
+    // Pitch 3.5° at 200 km: stage 2 is exhausted at 648.7 s on a suborbital path and the
+    // drag-free vehicle falls back to the ground at 3.5 km/s 25 minutes later, through 82 kPa.
+    // Max Q and max g are of the powered ascent; the fall's peak is a figure of its own.
+    let mut scenario = Scenario::seed();
+    scenario.set_pitch_deg(3.5).unwrap();
+    let mission = scenario.to_mission().unwrap();
+    let flight = mission.fly(&mission.full_run()).unwrap();
+    let s = flight.summary(&mission);
+    assert_eq!(s.outcome, Outcome::PropellantExhausted);
+    assert!(
+        flight
+            .events
+            .iter()
+            .any(|e| e.kind == ascent::EventKind::Impact),
+        "the coast ends on the ground"
+    );
+    let cutoff_s = s.seco_time_s.unwrap();
+    let powered: Vec<_> = flight
+        .samples
+        .iter()
+        .filter(|x| x.time_s <= cutoff_s)
+        .collect();
+    let sampled_q = powered
+        .iter()
+        .map(|x| x.dynamic_pressure_pa)
+        .fold(0.0, f64::max);
+    let sampled_g = powered.iter().map(|x| x.g_load).fold(0.0, f64::max);
+    let max_q = s.max_q_pa.unwrap();
+    // The located maximum bounds the 1 s samples and is within 0.05 Pa of the top one (q is
+    // flat at its peak); it is the independent reference's stage-1 peak.
+    assert!(
+        max_q >= sampled_q && max_q - sampled_q < 0.05,
+        "{max_q} vs {sampled_q}"
+    );
+    assert_close("max Q", Some(max_q), 271.1647364925594, 0.01);
+    assert!(s.max_q_time_s.unwrap() < cutoff_s);
+    assert!(
+        (s.max_g - sampled_g).abs() < 1e-12,
+        "{} {sampled_g}",
+        s.max_g
+    );
+    // The fall: far above the ascent's peak, after the burnout, and reported apart.
+    let fall_q = s.unpowered_max_q_pa.unwrap();
+    assert!(fall_q > 80e3, "{fall_q}");
+    assert!(s.unpowered_max_q_time_s.unwrap() > cutoff_s + 1000.0);
+    assert!(max_q < 1e-2 * fall_q);
+}
+
+#[test]
+fn a_flight_into_orbit_has_no_unpowered_peak_above_the_ascent() {
+    // The seed's coast after cutoff stays above 196 km, where the seed's air is vacuum.
+    let mission = Scenario::seed().to_mission().unwrap();
+    let s = mission.fly(&mission.full_run()).unwrap().summary(&mission);
+    assert!(s.unpowered_max_q_pa.is_none_or(|q| q < 1e-6), "{s:?}");
+    assert!(s.max_q_pa.unwrap() > 290.0);
+}
+
