@@ -72,6 +72,9 @@ pub struct LaunchFrame {
     pub cross: Vector3<f64>,
     /// Position of the pad at lift-off (PCI, m).
     pub site_position: Vector3<f64>,
+    /// Geodetic height of the pad above the reference ellipsoid (m): where the seed's laws put
+    /// the ground (for a given initial state, the height of the point it starts at).
+    pub site_height_m: f64,
     /// Unit normal of the launch plane, computed once (guidance asks for it at every step).
     normal: Vector3<f64>,
 }
@@ -92,6 +95,7 @@ impl LaunchFrame {
             up,
             cross: downrange.cross(&up),
             site_position,
+            site_height_m: site.altitude_m,
             normal: site_position.cross(&downrange).normalize(),
         }
     }

@@ -419,3 +419,37 @@ fn a_flight_into_orbit_has_no_unpowered_peak_above_the_ascent() {
     assert!(s.max_q_pa.unwrap() > 290.0);
 }
 
+#[test]
+fn the_seed_vehicle_flies_the_same_ascent_from_a_raised_pad() {
+    // From a pad 131 m above the reference sphere the vehicle is at rest on the ground: the
+    // gravity turn waits for the pitch-over, which starts 100 m above the pad, and the ascent
+    // is the one from the reference surface, 131 m higher up in thinner air and weaker gravity.
+    let fly_from = |altitude_m: f64| {
+        let mut scenario = Scenario::seed();
+        scenario.launch.altitude_m = altitude_m;
+        let mission = scenario.to_mission().unwrap();
+        let flight = mission.fly(&FlyOptions::SUMMARY_ONLY).unwrap();
+        let pitch_over = flight
+            .event(ascent::EventKind::PhaseStart(
+                ascent::guidance::Phase::PitchOver,
+            ))
+            .map(|e| e.sample.altitude_m);
+        (flight.summary(&mission), pitch_over)
+    };
+    let (ground, ground_pitch_over_m) = fly_from(0.0);
+    let (raised, raised_pitch_over_m) = fly_from(131.0);
+    assert_eq!(raised.outcome, Outcome::Orbit, "{}", raised.message);
+    assert_close("pitch-over height", raised_pitch_over_m, 231.0, 1e-6);
+    assert_close("pitch-over height at 0 m", ground_pitch_over_m, 100.0, 1e-6);
+    // The 100 m rise takes the same time to 1 ms (gravity is 8e-5 weaker 131 m up).
+    let t0 = ground.pitchover_time_s.unwrap();
+    assert_close("pitch-over time", raised.pitchover_time_s, t0, 1e-3);
+    let dt_turn = raised.gravity_turn_time_s.unwrap() - ground.gravity_turn_time_s.unwrap();
+    assert!(dt_turn.abs() < 0.01, "gravity turn {dt_turn} s later");
+    // A similar orbit: within a kilometre and a few kilograms of the reference-surface launch.
+    let dp = raised.periapsis_altitude_km - ground.periapsis_altitude_km;
+    let da = raised.apoapsis_altitude_km.unwrap() - ground.apoapsis_altitude_km.unwrap();
+    let dm = raised.seco_mass_kg.unwrap() - ground.seco_mass_kg.unwrap();
+    assert!(dp.abs() < 1.0 && da.abs() < 1.0, "{dp} km, {da} km");
+    assert!(dm.abs() < 20.0, "{dm} kg");
+}

@@ -11,11 +11,27 @@ use crate::dynamics::State;
 /// the seed's code points the vehicle straight up when it has no ground-relative velocity.
 const AT_REST_M_S: f64 = 1e-6;
 
+/// The seed's ground velocity v_gr = v − ω × r_g (m/s): against the ground point r_g below the
+/// vehicle, the surface point below ([`crate::body::Body::surface_velocity_below`], the seed's
+/// definition) raised along the vertical by the pad's height, so that on a pad at any height
+/// the vehicle is at rest (for a pad on the reference surface it is the seed's surface point,
+/// to the bit). Only the seed's stage-1 law (and PEG's lift-off program, which is that law)
+/// uses it; air quantities use [`crate::body::Body::air_relative_velocity`].
+pub fn ground_velocity(state: &State, ctx: &FlightContext) -> Vector3<f64> {
+    let body = ctx.body;
+    let pad_height_m = ctx.launch.site_height_m;
+    if pad_height_m == 0.0 {
+        return state.v - body.surface_velocity_below(&state.r);
+    }
+    let ground = body.surface_point_below(&state.r) + pad_height_m * body.geodetic_up(&state.r);
+    state.v - body.angular_velocity().cross(&ground)
+}
+
 /// Angle between the local vertical and the ground-relative velocity (rad), the seed's γ of
-/// stage 1: acos(r̂ · v̂_gr), with v_gr = v − (velocity of the surface point below).
+/// stage 1: acos(r̂ · v̂_gr), with v_gr the seed's [`ground_velocity`].
 /// Computed as atan2(|r̂ × v_gr|, r̂ · v_gr), which is exact near 0 and defined at rest.
 pub fn ground_angle_from_vertical(state: &State, ctx: &FlightContext) -> f64 {
-    let v_gr = state.v - ctx.body.surface_velocity_below(&state.r);
+    let v_gr = ground_velocity(state, ctx);
     if v_gr.norm() < AT_REST_M_S {
         return 0.0;
     }
@@ -32,7 +48,7 @@ enum Stage1Mode {
 
 /// The seed's stage-1 law (its `stage1` function):
 ///
-/// - thrust along the launch vertical until `vertical_rise_m` of altitude;
+/// - thrust along the launch vertical until `vertical_rise_m` above the pad;
 /// - then along the fixed inertial direction sin(pitch)·downrange + cos(pitch)·up of the launch
 ///   frame (the seed's `[sin(pitch) cos(pitch) 0]`);
 /// - from the moment the ground-relative velocity is `pitch` or more from the local vertical,
@@ -60,8 +76,10 @@ impl SeedGravityTurn {
         ground_angle_from_vertical(state, ctx) - self.pitch_rad
     }
 
+    /// Height above the pad less the vertical rise (the seed's "altitude below 100 m" with the
+    /// altitude measured from the pad).
     fn rise_event(&self, state: &State, ctx: &FlightContext) -> f64 {
-        ctx.body.altitude_m(&state.r) - self.vertical_rise_m
+        ctx.body.altitude_m(&state.r) - ctx.launch.site_height_m - self.vertical_rise_m
     }
 }
 
@@ -92,9 +110,7 @@ impl Guidance for SeedGravityTurn {
                 let (s, c) = self.pitch_rad.sin_cos();
                 s * launch.downrange + c * launch.up
             }
-            Stage1Mode::GravityTurn => {
-                (state.v - ctx.body.surface_velocity_below(&state.r)).normalize()
-            }
+            Stage1Mode::GravityTurn => ground_velocity(state, ctx).normalize(),
         };
         Steering::full_thrust(direction)
     }
