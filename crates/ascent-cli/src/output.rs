@@ -6,6 +6,7 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::Context;
+use ascent::display::fixed;
 use ascent::{Flight, Mission, Scenario, Summary};
 use ascent_cli::figures::run_figures;
 use ascent_cli::plot;
@@ -230,19 +231,46 @@ pub fn write_events(w: &mut dyn Write, flight: &Flight) -> anyhow::Result<()> {
     ])?;
     for e in &flight.events {
         let s = &e.sample;
+        // Fixed point, in exponent form when huge (never a 300-digit integer).
         csv.write_record([
-            format!("{:.6}", s.time_s),
+            fixed(s.time_s, 6),
             e.kind.name().to_string(),
             e.label.clone(),
             s.stage.to_string(),
-            format!("{:.7}", s.altitude_m / 1e3),
-            format!("{:.6}", s.inertial_speed_m_s),
-            format!("{:.6}", s.air_speed_m_s),
-            format!("{:.6}", s.state.m),
-            format!("{:.6}", s.dynamic_pressure_pa),
-            format!("{:.6}", s.g_load),
+            fixed(s.altitude_m / 1e3, 7),
+            fixed(s.inertial_speed_m_s, 6),
+            fixed(s.air_speed_m_s, 6),
+            fixed(s.state.m, 6),
+            fixed(s.dynamic_pressure_pa, 6),
+            fixed(s.g_load, 6),
         ])?;
     }
     csv.flush()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ascent::FlyOptions;
+
+    #[test]
+    fn events_csv_writes_huge_numbers_with_an_exponent() {
+        let mission = Scenario::seed().to_mission().unwrap();
+        let mut flight = mission.fly(&FlyOptions::SUMMARY_ONLY).unwrap();
+        flight.events[0].sample.state.m = 1e308;
+        flight.events[0].sample.time_s = -2.5e9;
+        let mut bytes = Vec::new();
+        write_events(&mut bytes, &flight).unwrap();
+        let text = String::from_utf8(bytes).unwrap();
+        let first = text.lines().nth(1).unwrap();
+        assert!(first.starts_with("-2.500000e9,liftoff,"), "{first}");
+        assert!(first.contains(",1.000000e308,"), "{first}");
+        // The numbers read back; ordinary ones keep their fixed decimals.
+        let fields: Vec<&str> = first.split(',').collect();
+        assert_eq!(fields[7].parse::<f64>().unwrap(), 1e308);
+        let second = text.lines().nth(2).unwrap();
+        let time = format!("{:.6}", flight.events[1].sample.time_s);
+        assert!(second.starts_with(&format!("{time},")), "{second}");
+    }
 }

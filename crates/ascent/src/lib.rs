@@ -18,6 +18,7 @@ pub mod aerodynamics;
 pub mod atmosphere;
 pub mod azimuth;
 pub mod body;
+pub mod display;
 pub mod dynamics;
 pub mod flight;
 pub mod geodesy;
