@@ -70,3 +70,32 @@ fn jezero_ascent_reaches_25_degrees_within_0_05() {
         solution.mission.launch.azimuth_rad
     );
 }
+
+#[test]
+fn from_a_raised_pad_on_the_ellipsoid_the_vehicle_waits_for_its_pitch_over() {
+    // 131 m above the IAU ellipsoid at 18.4° N the seed law sees the vehicle at rest on the
+    // ground (the surface point below, raised to the pad, moves with it): the pitch-over comes
+    // 100 m above the pad and the ascent reaches the orbit it reaches from the ellipsoid.
+    let fly_from = |altitude_m: f64| {
+        let mut scenario = Scenario::from_toml(JEZERO).unwrap();
+        scenario.launch.altitude_m = altitude_m;
+        let mission = scenario.to_mission().unwrap();
+        let flight = mission.fly(&FlyOptions::SUMMARY_ONLY).unwrap();
+        let pitch_over_m = flight
+            .event(ascent::EventKind::PhaseStart(
+                ascent::guidance::Phase::PitchOver,
+            ))
+            .map(|e| e.sample.altitude_m);
+        (flight.summary(&mission), pitch_over_m)
+    };
+    let (ground, _) = fly_from(0.0);
+    let (raised, pitch_over_m) = fly_from(131.0);
+    assert_eq!(raised.outcome, Outcome::Orbit, "{}", raised.message);
+    let h = pitch_over_m.expect("a pitch-over");
+    assert!((h - 231.0).abs() < 1e-6, "pitch-over at {h} m");
+    let dt = raised.pitchover_time_s.unwrap() - ground.pitchover_time_s.unwrap();
+    assert!(dt.abs() < 1e-3, "{dt} s");
+    let dp = raised.periapsis_altitude_km - ground.periapsis_altitude_km;
+    let di = raised.inclination_deg - ground.inclination_deg;
+    assert!(dp.abs() < 1.0 && di.abs() < 0.01, "{dp} km, {di}°");
+}
