@@ -358,6 +358,21 @@ mod tests {
     }
 
     #[test]
+    fn an_undefined_inclination_is_left_out() {
+        // A cutoff without horizontal velocity (a vertical flight) has no orbital plane.
+        let mission = Scenario::seed().to_mission().unwrap();
+        let flight = mission.fly(&FlyOptions::SUMMARY_ONLY).unwrap();
+        let mut s = flight.summary(&mission);
+        s.inclination_deg = f64::NAN;
+        let text = summary(&mission, &flight, &s);
+        assert!(text.contains("Orbit at cutoff"), "{text}");
+        assert!(
+            !text.contains("inclination") && !text.contains("NaN"),
+            "{text}"
+        );
+    }
+
+    #[test]
     fn huge_numbers_are_written_with_an_exponent() {
         let mission = Scenario::seed().to_mission().unwrap();
         let mut flight = mission.fly(&FlyOptions::SUMMARY_ONLY).unwrap();
