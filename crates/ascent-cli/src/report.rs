@@ -79,20 +79,30 @@ fn outcome_in_words(summary: &Summary) -> String {
             dr = summary.drag_loss_m_s,
         );
     }
-    let _ = write!(
-        s,
-        " Peak g-load {:.2} at {:.1} s",
-        summary.max_g, summary.max_g_time_s
-    );
-    match (
-        summary.max_q_pa,
-        summary.max_q_altitude_km,
-        summary.max_q_time_s,
-    ) {
+    // A vehicle without stages has no g-load and no ascent: its max Q is the flight's.
+    let powered = summary.max_g > 0.0;
+    if powered {
+        let _ = write!(
+            s,
+            " Peak g-load {:.2} at {:.1} s;",
+            summary.max_g, summary.max_g_time_s
+        );
+    }
+    let (q, h, t, during) = match summary.max_q_pa {
+        Some(q) => (Some(q), summary.max_q_altitude_km, summary.max_q_time_s, ""),
+        None if !powered => (
+            summary.unpowered_max_q_pa,
+            summary.unpowered_max_q_altitude_km,
+            summary.unpowered_max_q_time_s,
+            " (unpowered flight)",
+        ),
+        None => (None, None, None, ""),
+    };
+    match (q, h, t) {
         (Some(q), Some(h), Some(t)) => {
-            let _ = write!(s, "; max Q {q:.1} Pa at {h:.1} km, {t:.1} s.");
+            let _ = write!(s, " max Q {q:.1} Pa at {h:.1} km, {t:.1} s{during}.");
         }
-        _ => s.push_str("; no dynamic pressure (no atmosphere)."),
+        _ => s.push_str(" no dynamic pressure (no atmosphere)."),
     }
     s
 }
@@ -124,7 +134,7 @@ fn summary_table(summary: &Summary) -> anyhow::Result<String> {
 fn timeline_table(flight: &Flight) -> String {
     let mut html = String::from(
         "<table id=\"timeline\">\n<tr><th>time (s)</th><th>event</th><th>stage</th>\
-         <th>altitude (km)</th><th>inertial speed (m/s)</th><th>ground speed (m/s)</th>\
+         <th>altitude (km)</th><th>inertial speed (m/s)</th><th>air speed (m/s)</th>\
          <th>mass (kg)</th></tr>\n",
     );
     for e in &flight.events {
@@ -139,7 +149,7 @@ fn timeline_table(flight: &Flight) -> String {
             s.stage,
             s.altitude_m / 1e3,
             s.inertial_speed_m_s,
-            s.ground_speed_m_s,
+            s.air_speed_m_s,
             s.state.m
         );
     }
