@@ -73,11 +73,17 @@ impl ScenarioArgs {
             Some(path) => read_scenario(path)?,
         };
         if let Some(pitch) = self.pitch_deg {
+            flag_in_range("--pitch-deg", pitch, &ascent::scenario::check::PITCH)?;
             scenario
                 .set_pitch_deg(pitch)
                 .map_err(|e| Failure::Input(anyhow!("--pitch-deg: {e}")))?;
         }
         if let Some(alt) = self.target_altitude_km {
+            flag_in_range(
+                "--target-altitude-km",
+                alt,
+                &ascent::scenario::check::TARGET_ALTITUDE,
+            )?;
             scenario.target.altitude_km = alt;
         }
         Ok(scenario)
@@ -103,9 +109,21 @@ impl ScenarioArgs {
     }
 }
 
+/// A command-line value in the range of the scenario key it sets.
+pub fn flag_in_range(
+    flag: &str,
+    value: f64,
+    limit: &ascent::scenario::Limit,
+) -> Result<(), Failure> {
+    limit
+        .check(flag, value)
+        .map(|_| ())
+        .map_err(|e| Failure::Input(anyhow!("{e} (as `{}`)", limit.key)))
+}
+
 fn read_scenario(path: &Path) -> Result<Scenario, Failure> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read scenario file `{}`", path.display()))
+    let text = crate::inputs::read_text(path)
+        .context("cannot read scenario file")
         .map_err(Failure::Input)?;
     let mut scenario = Scenario::from_toml(&text)
         .map_err(|e| Failure::Input(anyhow!("{}: {e}", path.display())))?;
@@ -116,14 +134,8 @@ fn read_scenario(path: &Path) -> Result<Scenario, Failure> {
         // The library reads no files: the atmosphere table's CSV is read here, relative to
         // the scenario file, and put inline.
         let csv_path = path.parent().unwrap_or(Path::new(".")).join(file);
-        let csv = std::fs::read_to_string(&csv_path)
-            .with_context(|| {
-                format!(
-                    "{}: `atmosphere.table.file`: cannot read `{}`",
-                    path.display(),
-                    csv_path.display()
-                )
-            })
+        let csv = crate::inputs::read_text(&csv_path)
+            .with_context(|| format!("{}: `atmosphere.table.file`", path.display()))
             .map_err(Failure::Input)?;
         atmosphere.load_table_csv(&csv).map_err(|e| {
             Failure::Input(anyhow!(

@@ -5,6 +5,7 @@
 
 mod args;
 mod commands;
+mod inputs;
 mod output;
 mod plot_file;
 mod tables;
@@ -42,6 +43,22 @@ fn restore_default_sigpipe() {
     }
 }
 
+/// An error and its causes, joined by `: `, each cause once: an error whose message already
+/// ends with its cause's (`… failed: more than 10 steps`) does not repeat it.
+fn message(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string();
+        if !text.ends_with(&part) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(&part);
+        }
+    }
+    text
+}
+
 fn main() -> ExitCode {
     restore_default_sigpipe();
     let cli = Cli::parse();
@@ -61,11 +78,11 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Input(e)) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", message(&e));
             ExitCode::from(2)
         }
         Err(Failure::Runtime(e)) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", message(&e));
             ExitCode::from(1)
         }
     }

@@ -41,7 +41,7 @@ pub fn resolve_pitch_tables(scenario: &mut Scenario, base: &Path) -> Result<(), 
 
 /// The `time_s` and `steering_angle_deg` columns of a CSV, for one stage.
 fn read_table(path: &Path, stage: usize) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
-    let text = std::fs::read_to_string(path).map_err(|e| anyhow!("cannot read the file: {e}"))?;
+    let text = crate::inputs::read_text(path)?;
     let mut reader = csv::Reader::from_reader(text.as_bytes());
     let header = reader.headers()?.clone();
     let column = |name: &str| {

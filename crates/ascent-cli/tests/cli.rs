@@ -606,3 +606,496 @@ fn a_check_case_runs_through_the_binary_with_geodetic_columns() {
     let lon: f64 = last[col("longitude_deg")].parse().unwrap();
     assert!((lon - 5.744e-5).abs() < 2e-7, "{lon}");
 }
+
+/// Runs `args` and checks the bad-input contract: exit 2, every one of `names` in the message,
+/// nothing on stdout, `out` not created. Returns the message.
+fn refused(args: &[&str], names: &[&str], out: &Path) -> String {
+    let output = ascent().args(args).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+    assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+    for name in names {
+        assert!(
+            stderr.contains(name),
+            "{args:?}: error does not name `{name}`: {stderr}"
+        );
+    }
+    assert!(output.stdout.is_empty(), "{args:?} printed to stdout");
+    assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    stderr
+}
+
+/// The seed with each `(from, to)` edit applied once, written to `dir/name`.
+fn seed_with(dir: &Path, name: &str, edits: &[(&str, &str)]) -> String {
+    let mut text = SEED.to_string();
+    for (from, to) in edits {
+        assert!(text.contains(from), "`{from}` does not apply");
+        text = text.replacen(from, to, 1);
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn every_scenario_number_is_checked_finite_and_in_range_after_unit_conversion() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let out_s = out.to_str().unwrap();
+    // (edits of the seed, what the message must name)
+    let cases: &[(&[(&str, &str)], &[&str])] = &[
+        // W6: NaN is refused also for a key the flight does not use (drag = false).
+        (
+            &[("reference_area_m2 = 20.0", "reference_area_m2 = nan")],
+            &["aerodynamics.reference_area_m2", "finite", "NaN"],
+        ),
+        (
+            &[("drag_coefficient = 1.2 ", "drag_coefficient = inf ")],
+            &["aerodynamics.drag_coefficient", "finite"],
+        ),
+        // W3: the pad's altitude in [0, 100 km].
+        (
+            &[("altitude_m = 0.0", "altitude_m = 1e12")],
+            &["launch.altitude_m", "[0, 100000] m", "got 1e12"],
+        ),
+        // W4: masses in physical ranges.
+        (
+            &[("initial_mass_kg = 99958.0", "initial_mass_kg = 1e308")],
+            &["stage[1].initial_mass_kg", "100000000] kg", "got 1e308"],
+        ),
+        (
+            &[("payload_mass_kg = 24500.0", "payload_mass_kg = -1.0")],
+            &["vehicle.payload_mass_kg"],
+        ),
+        // W11: no rotation at or past the break-up rate √(μ/R³) (Mars: 1.0446e-3 rad/s).
+        (
+            &[(
+                "preset = \"mars_seed\"",
+                "preset = \"mars_seed\"\nrotation_rate_rad_s = 1e3",
+            )],
+            &["body.rotation_rate_rad_s", "got 1000"],
+        ),
+        (
+            &[(
+                "preset = \"mars_seed\"",
+                "preset = \"mars_seed\"\nrotation_rate_rad_s = 1.05e-3",
+            )],
+            &["body.rotation_rate_rad_s", "break-up rate", "0.00104"],
+        ),
+        // W11: a throttle limit that no engine can act on.
+        (
+            &[(
+                "[integrator]",
+                "[throttle_limits]\nmax_dynamic_pressure_pa = 200.0\n\n[integrator]",
+            )],
+            &["throttle_limits.max_dynamic_pressure_pa", "cannot act"],
+        ),
+        // W12: huge numbers are refused, and shown in exponent form.
+        (
+            &[("longitude_deg = 0.0", "longitude_deg = 1e308")],
+            &["launch.longitude_deg", "[-360, 360]", "got 1e308"],
+        ),
+        // Unit conversion: 1e306 km is finite, its metres would not be.
+        (
+            &[("altitude_km = 200.0", "altitude_km = 1e306")],
+            &["target.altitude_km", "got 1e306"],
+        ),
+        (
+            &[("thrust_n = 110100.0", "thrust_n = 1e-300")],
+            &["stage[1].engine.thrust_n", "got 1e-300"],
+        ),
+        (
+            &[("isp_s = 465.5", "isp_s = -inf")],
+            &["stage[1].engine.isp_s", "finite"],
+        ),
+        (
+            &[("[integrator]", "[integrator]\nmax_steps = 100000000000")],
+            &["integrator.max_steps", "1e7"],
+        ),
+        // H2: an output grid that would record more than 10⁶ rows, with the count.
+        (
+            &[("step_s = 1.0", "step_s = 1e-4")],
+            &["output.step_s", "65000000 trajectory rows", "1000000"],
+        ),
+        (
+            &[("step_s = 1.0", "step_s = 1e-10")],
+            &["output.step_s", "6.5e13 trajectory rows"],
+        ),
+        (
+            &[("coast_until_s = 6500.0", "coast_until_s = 1e300")],
+            &["output.coast_until_s"],
+        ),
+    ];
+    for (edits, names) in cases {
+        let scenario = seed_with(dir.path(), "bad.toml", edits);
+        let message = refused(
+            &["run", "--scenario", &scenario, "--out", out_s],
+            names,
+            &out,
+        );
+        assert!(message.len() < 400, "{edits:?}: a long message: {message}");
+    }
+}
+
+#[test]
+fn peg_cycles_have_a_lower_bound() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let peg = std::fs::read_to_string(example("seed-peg.toml")).unwrap();
+    let path = dir.path().join("peg.toml");
+    std::fs::write(&path, peg.replacen("cycle_s = 1.0", "cycle_s = 1e-9", 1)).unwrap();
+    let args = [
+        "run",
+        "--scenario",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    refused(&args, &["stage[1].guidance.cycle_s", "[0.01, 100] s"], &out);
+}
+
+#[test]
+fn a_custom_body_names_its_atmosphere_and_the_summary_says_which() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let custom = SEED.replacen(
+        "preset = \"mars_seed\"",
+        "preset = \"custom\"\ngm_m3_s2 = 4.28283e13\nequatorial_radius_km = 3396.19\n\
+         rotation_period_s = 88560.0",
+        1,
+    );
+    let start = custom.find("[atmosphere]").unwrap();
+    let end = custom.find("[launch]").unwrap();
+    let without = format!("{}{}", &custom[..start], &custom[end..]);
+    let path = dir.path().join("custom.toml");
+    std::fs::write(&path, &without).unwrap();
+    let scenario = path.to_str().unwrap();
+    refused(
+        &[
+            "run",
+            "--scenario",
+            scenario,
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &["atmosphere.model", "custom"],
+        &out,
+    );
+    let vacuum = custom
+        .replacen("model = \"mars_glenn\"", "model = \"vacuum\"", 1)
+        .replacen("vacuum_above_km = 100.0", "", 1);
+    assert_ne!(vacuum, custom);
+    std::fs::write(&path, &vacuum).unwrap();
+    ascent()
+        .args(["run", "--scenario", scenario])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("Body custom, atmosphere vacuum\n"));
+    ascent().assert().success().stdout(predicate::str::contains(
+        "Body mars_seed, atmosphere mars_glenn\n",
+    ));
+}
+
+#[test]
+fn every_command_line_number_is_bounded() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    let nesc = example("nesc-atmos-09.toml");
+    let cases: &[(&[&str], &[&str])] = &[
+        // H1: the override is checked in its key's range, before any unit conversion.
+        (
+            &["run", "--target-altitude-km", "1e306", "--out", o],
+            &["--target-altitude-km", "target.altitude_km", "got 1e306"],
+        ),
+        (
+            &["run", "--target-altitude-km", "nan", "--out", o],
+            &["--target-altitude-km", "finite"],
+        ),
+        (
+            &["run", "--pitch-deg", "inf", "--out", o],
+            &["--pitch-deg", "finite"],
+        ),
+        (
+            &["sweep", "--target-altitude-km", "1e306", "--out", o],
+            &["target.altitude_km"],
+        ),
+        (
+            &["target", "--target-altitude-km", "1e306", "--write", o],
+            &["--target-altitude-km"],
+        ),
+        (
+            &["target", "--min-periapsis-km", "1e306", "--write", o],
+            &["--min-periapsis-km", "1e306"],
+        ),
+        // P1: nothing to optimise on an unpowered vehicle.
+        (
+            &["optimize", "--scenario", &nesc, "--out", o],
+            &["nothing to optimise"],
+        ),
+        // H4.
+        (
+            &["optimize", "--control-intervals", "100000", "--out", o],
+            &["--control-intervals", "[1, 100]"],
+        ),
+        (
+            &[
+                "optimize",
+                "--control-intervals",
+                "100",
+                "--segments",
+                "100000",
+                "--out",
+                o,
+            ],
+            &["--segments", "[1, 50]"],
+        ),
+        // P2, P3, H5.
+        (
+            &[
+                "montecarlo",
+                "--runs",
+                "18446744073709551615",
+                "--seed",
+                "1",
+                "--out",
+                o,
+            ],
+            &["--runs", "10000000"],
+        ),
+        (
+            &[
+                "montecarlo",
+                "--runs",
+                "1000000000",
+                "--seed",
+                "1",
+                "--out",
+                o,
+            ],
+            &["--runs", "10000000"],
+        ),
+        (
+            &[
+                "montecarlo",
+                "--runs",
+                "10",
+                "--seed",
+                "1",
+                "--threads",
+                "100000",
+                "--out",
+                o,
+            ],
+            &["--threads", "256"],
+        ),
+        // W7: no infinite or vanishing masses from the sizing.
+        (
+            &["size", "--payload-kg", "1e308", "--write-scenario", o],
+            &["--payload-kg", "vehicle.payload_mass_kg", "got 1e308"],
+        ),
+        (
+            &["size", "--thrust-n", "1e-300", "--write-scenario", o],
+            &["--thrust-n", "got 1e-300"],
+        ),
+        (
+            &["size", "--delta-v-m-s", "3000,1e300", "--write-scenario", o],
+            &["--delta-v-m-s"],
+        ),
+        (
+            &["size", "--isp-s", "1e-300", "--write-scenario", o],
+            &["--isp-s"],
+        ),
+        // W9: a figure is .png or .svg.
+        (
+            &[
+                "sweep",
+                "--pitch-deg",
+                "4:5:0.5",
+                "--plot",
+                "p.jpg",
+                "--out",
+                o,
+            ],
+            &["--plot", "p.jpg", ".png or .svg"],
+        ),
+        (
+            &["sweep", "--pitch-deg", "0:1e308:1e-308", "--out", o],
+            &["--pitch-deg", "at most 100000"],
+        ),
+    ];
+    for (args, names) in cases {
+        refused(args, names, &out);
+    }
+    assert!(!Path::new("p.jpg").exists());
+}
+
+#[test]
+fn every_file_read_is_bounded_in_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    // /dev/zero reports a size of 0 and has no end: only a bounded read stops it.
+    let big = dir.path().join("big.toml");
+    std::fs::write(&big, vec![b'#'; (64 << 20) + 1]).unwrap();
+    let started = std::time::Instant::now();
+    refused(
+        &["run", "--scenario", "/dev/zero", "--out", o],
+        &["/dev/zero", "64 MiB"],
+        &out,
+    );
+    assert!(started.elapsed().as_secs_f64() < 20.0);
+    refused(
+        &["run", "--scenario", big.to_str().unwrap(), "--out", o],
+        &["big.toml", "64 MiB"],
+        &out,
+    );
+    // A steering table's file, and an atmosphere table's.
+    let table = SEED.replacen(
+        "law = \"seed_gravity_turn\"\npitch_deg = 4.35              # from vertical, found by the \
+         seed's author by trial and error\nvertical_rise_m = 100.0",
+        "law = \"pitch_table\"\nfile = \"/dev/zero\"",
+        1,
+    );
+    assert_ne!(table, SEED);
+    let path = dir.path().join("table.toml");
+    std::fs::write(&path, table).unwrap();
+    refused(
+        &["run", "--scenario", path.to_str().unwrap(), "--out", o],
+        &["stage[1].guidance.file", "64 MiB"],
+        &out,
+    );
+    let air = SEED.replacen(
+        "vacuum_above_km = 100.0",
+        "[atmosphere.table]\nfile = \"/dev/zero\"",
+        1,
+    );
+    let air = air.replacen("model = \"mars_glenn\"", "model = \"table\"", 1);
+    assert_ne!(air, SEED);
+    std::fs::write(&path, air).unwrap();
+    refused(
+        &["run", "--scenario", path.to_str().unwrap(), "--out", o],
+        &["atmosphere.table.file", "64 MiB"],
+        &out,
+    );
+}
+
+#[test]
+fn an_output_path_of_the_wrong_kind_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a-file");
+    std::fs::write(&file, "keep").unwrap();
+    let f = file.to_str().unwrap();
+    let d = dir.path().to_str().unwrap();
+    for args in [
+        vec!["run", "--out", f],
+        vec!["optimize", "--out", f],
+        vec!["montecarlo", "--runs", "2", "--seed", "1", "--out", f],
+        vec!["sweep", "--pitch-deg", "4", "--out", d],
+        vec!["target", "--write", d],
+        vec!["size", "--write-scenario", d],
+    ] {
+        let output = ascent().args(&args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("--"), "{args:?}: {stderr}");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep");
+}
+
+#[test]
+fn an_error_and_its_cause_are_printed_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = seed_with(
+        dir.path(),
+        "steps.toml",
+        &[("[integrator]", "[integrator]\nmax_steps = 10")],
+    );
+    let output = ascent()
+        .args(["run", "--scenario", &scenario])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.matches("more than 10 steps").count(), 1, "{stderr}");
+}
+
+#[test]
+fn help_texts_name_the_right_defaults_and_every_progress_bar_has_quiet() {
+    let help = |args: &[&str]| {
+        let out = ascent().args(args).arg("--help").output().unwrap();
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let mc = help(&["montecarlo"]);
+    let scenario_line = mc.lines().find(|l| l.contains("--scenario")).unwrap();
+    assert!(scenario_line.contains("seed-dispersed"), "{scenario_line}");
+    let size = help(&["size"]);
+    for default in ["[default: 3000,2000]", "[default: 2,8]"] {
+        assert!(size.contains(default), "{size}");
+    }
+    for command in ["run", "sweep", "montecarlo"] {
+        assert!(help(&[command]).contains("-q, --quiet"), "{command}");
+    }
+}
+
+#[test]
+fn a_merge_never_writes_over_one_of_its_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let shard = |k: &str, name: &str| {
+        let path = dir.path().join(name);
+        ascent()
+            .args([
+                "montecarlo",
+                "--runs",
+                "2",
+                "--seed",
+                "3",
+                "--shard",
+                k,
+                "-q",
+            ])
+            .arg("--out")
+            .arg(&path)
+            .assert()
+            .success();
+        path
+    };
+    let s1 = shard("1/2", "s1");
+    let s2 = shard("2/2", "s2");
+    let before = std::fs::read(s1.join("runs.csv")).unwrap();
+    std::os::unix::fs::symlink(&s1, dir.path().join("link")).unwrap();
+    let spellings = [
+        s1.clone(),
+        dir.path().join("s1/"),
+        dir.path().join("s2/../s1"),
+        dir.path().join("link"),
+        s2.clone(),
+    ];
+    for out in spellings {
+        let output = ascent()
+            .args(["montecarlo", "merge"])
+            .arg(&s1)
+            .arg(&s2)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{}: {stderr}", out.display());
+        assert!(stderr.contains("never writes over"), "{stderr}");
+    }
+    assert_eq!(std::fs::read(s1.join("runs.csv")).unwrap(), before);
+    // Into a new directory the merge works, and its table is the two shards' rows.
+    let merged = dir.path().join("merged");
+    ascent()
+        .args(["montecarlo", "merge"])
+        .arg(&s1)
+        .arg(&s2)
+        .arg("--out")
+        .arg(&merged)
+        .assert()
+        .success();
+    let rows = |p: &Path| std::fs::read_to_string(p.join("runs.csv")).unwrap();
+    let (a, b, m) = (rows(&s1), rows(&s2), rows(&merged));
+    let body_b = b.split_once('\n').unwrap().1;
+    assert_eq!(m, format!("{a}{body_b}"));
+}

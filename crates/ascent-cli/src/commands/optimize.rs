@@ -33,10 +33,10 @@ pub struct OptimizeArgs {
     /// Fly straight up for this long after lift-off (s).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub vertical_rise_s: Option<f64>,
-    /// Control intervals per stage (the steering is linear on each).
+    /// Control intervals per stage (the steering is linear on each; at most 100).
     #[arg(long, value_name = "N", default_value_t = Grid::DEFAULT.control_intervals)]
     pub control_intervals: usize,
-    /// Shooting segments per stage (must divide the control intervals).
+    /// Shooting segments per stage (must divide the control intervals; at most 50).
     #[arg(long, value_name = "N", default_value_t = Grid::DEFAULT.segments_per_stage)]
     pub segments: usize,
     /// Print the result as one JSON object instead of text.
@@ -82,6 +82,9 @@ struct OptimizeReport<'a> {
 
 /// Runs the command.
 pub fn run(args: &OptimizeArgs) -> Result<(), Failure> {
+    if let Some(dir) = &args.out {
+        crate::inputs::check_out_dir("--out", dir)?;
+    }
     let picked = ScenarioArgs {
         scenario: args.scenario.clone(),
         pitch_deg: None,
@@ -103,9 +106,14 @@ pub fn run(args: &OptimizeArgs) -> Result<(), Failure> {
             let flag = match option {
                 "vertical_rise_s" => "--vertical-rise-s",
                 "allow_coast" => "--allow-coast",
+                "control_intervals" => "--control-intervals",
+                "segments_per_stage" => "--segments",
                 _ => "--control-intervals/--segments",
             };
             Failure::Input(anyhow!("{flag}: {reason}"))
+        }
+        OptimizeError::Unpowered => {
+            Failure::Input(anyhow!("{}: {}", picked.source(), OptimizeError::Unpowered))
         }
         other => Failure::Runtime(anyhow!("{other}")),
     })?;

@@ -29,6 +29,9 @@ pub struct RunArgs {
 
 /// Runs the command.
 pub fn run(args: &RunArgs) -> Result<(), Failure> {
+    if let Some(dir) = &args.out {
+        crate::inputs::check_out_dir("--out", dir)?;
+    }
     let (mut scenario, mut mission) = args.scenario.mission()?;
     // Tangent laws without coefficients get them by targeting on the simulation first.
     let mut solved = None;
@@ -61,6 +64,16 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
             );
         }
         print!("{}", text::summary(&mission, &flight, &summary));
+        println!(
+            "Body {}, atmosphere {}{}",
+            mission.body.name,
+            mission.atmosphere.name(),
+            if scenario.atmosphere.is_none() {
+                " (the body's own)"
+            } else {
+                ""
+            }
+        );
         if let Some(dir) = &args.out {
             println!("Wrote {}", dir.display());
         }

@@ -9,7 +9,7 @@ use anyhow::{Context, anyhow};
 use ascent::atmosphere::{Atmosphere, MarsGlenn};
 use ascent::body::Body;
 use ascent::propulsion::{ENGINE_PRESETS, EnginePreset};
-use ascent::scenario::SizedScenario;
+use ascent::scenario::{Limit, SizedScenario, check, number_text};
 use ascent::sizing::{
     EngineCount, SizedVehicle, SizingConditions, StageDesign, StructureModel, optimal_split, size,
     structural_ratio_from_payload_fraction,
@@ -35,7 +35,13 @@ pub struct SizeArgs {
     )]
     pub payload_kg: f64,
     /// Ideal Δv of each stage (m/s); as many values as stages.
-    #[arg(long, value_name = "M_S,..", value_delimiter = ',', default_values_t = [3000.0, 2000.0], allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "M_S,..",
+        value_delimiter = ',',
+        default_value = "3000,2000",
+        allow_hyphen_values = true
+    )]
     pub delta_v_m_s: Vec<f64>,
     /// Keep the total Δv and split it between the stages to minimise the lift-off mass.
     #[arg(long)]
@@ -58,7 +64,12 @@ pub struct SizeArgs {
     )]
     pub structural_ratio: Vec<f64>,
     /// Engine preset of each stage (rl10b2, methalox_25klbf, mav_hybrid).
-    #[arg(long, value_name = "PRESET,..", value_delimiter = ',', default_values_t = [String::from("rl10b2")])]
+    #[arg(
+        long,
+        value_name = "PRESET,..",
+        value_delimiter = ',',
+        default_value = "rl10b2"
+    )]
     pub engine: Vec<String>,
     /// Override the presets' vacuum thrust per engine (N).
     #[arg(
@@ -128,7 +139,13 @@ pub struct SizeArgs {
     #[arg(long)]
     pub fly: bool,
     /// Bracket of the pitch-over search (deg from vertical).
-    #[arg(long, value_name = "LOW,HIGH", value_delimiter = ',', default_values_t = [2.0, 8.0], allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "LOW,HIGH",
+        value_delimiter = ',',
+        default_value = "2,8",
+        allow_hyphen_values = true
+    )]
     pub pitch_bracket_deg: Vec<f64>,
     /// Print the result as one JSON object.
     #[arg(long)]
@@ -167,21 +184,82 @@ fn per_stage<T: Clone>(flag: &str, values: &[T], n: usize) -> Result<Vec<T>, Fai
 fn check(flag: &str, values: &[f64], ok: impl Fn(f64) -> bool, what: &str) -> Result<(), Failure> {
     match values.iter().find(|v| !(v.is_finite() && ok(**v))) {
         Some(v) => Err(input(format!(
-            "--{flag}: every value must be {what}, got {v}"
+            "--{flag}: every value must be {what}, got {}",
+            number_text(*v)
         ))),
         None => Ok(()),
     }
 }
 
+/// Every value in the range the written scenario's key has (`limit`).
+fn check_limit(flag: &str, values: &[f64], limit: &Limit) -> Result<(), Failure> {
+    for &v in values {
+        limit
+            .check(&format!("--{flag}"), v)
+            .map_err(|e| input(format!("{e} (as `{}`)", limit.key)))?;
+    }
+    Ok(())
+}
+
+/// The sized masses, burn times and ratios: finite and within the scenario's ranges, so that
+/// nothing infinite is printed or written and the written scenario loads.
+fn check_sized(sized: &SizedVehicle) -> Result<(), Failure> {
+    let out_of_range = |what: String, v: f64| {
+        input(format!(
+            "the sized vehicle is out of range: {what} = {} (a flag's value is too large or too \
+             small to size a vehicle; see the ranges in docs/notes/input.md)",
+            number_text(v)
+        ))
+    };
+    let liftoff = sized.liftoff_mass_kg;
+    if !check::INITIAL_MASS.range.contains(liftoff) {
+        return Err(out_of_range("lift-off mass (kg)".to_string(), liftoff));
+    }
+    for (k, st) in sized.stages.iter().enumerate() {
+        let stage = k + 1;
+        let values = [
+            (
+                "initial mass (kg)",
+                st.initial_mass_kg,
+                &check::INITIAL_MASS,
+            ),
+            (
+                "propellant mass (kg)",
+                st.propellant_mass_kg,
+                &check::PROPELLANT_MASS,
+            ),
+            ("dry mass (kg)", st.dry_mass_kg, &check::STAGE_DRY_MASS),
+            ("burn time (s)", st.burn_time_s, &check::BURN_TIME),
+            ("engines", f64::from(st.engines), &check::ENGINE_COUNT),
+        ];
+        for (what, v, limit) in values {
+            if !limit.range.contains(v) {
+                return Err(out_of_range(format!("stage {stage} {what}"), v));
+            }
+        }
+        if !(st.thrust_to_weight.is_finite() && st.mass_flow_kg_s.is_finite()) {
+            return Err(out_of_range(
+                format!("stage {stage} thrust-to-weight"),
+                st.thrust_to_weight,
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The stage designs the flags describe, and each stage's preset.
 fn designs(args: &SizeArgs) -> Result<(Vec<StageDesign>, Vec<&'static EnginePreset>), Failure> {
     let n = args.delta_v_m_s.len();
-    check("delta-v-m-s", &args.delta_v_m_s, |v| v > 0.0, "> 0")?;
     check(
+        "delta-v-m-s",
+        &args.delta_v_m_s,
+        |v| v > 0.0 && v <= 1e5,
+        "in (0, 1e5] m/s",
+    )?;
+    check_limit(
         "standard-gravity-m-s2",
         &[args.standard_gravity_m_s2],
-        |v| v > 0.0,
-        "> 0",
+        &check::STANDARD_GRAVITY,
     )?;
     // The seed's values, which are the defaults only for two stages.
     fn seed_two<T: Clone>(flag: &str, seed: [T; 2], n: usize) -> Result<Vec<T>, Failure> {
@@ -238,7 +316,7 @@ fn designs(args: &SizeArgs) -> Result<(Vec<StageDesign>, Vec<&'static EnginePres
         .map(|p| p.engine(args.standard_gravity_m_s2))
         .collect();
     if !args.thrust_n.is_empty() {
-        check("thrust-n", &args.thrust_n, |v| v > 0.0, "> 0")?;
+        check_limit("thrust-n", &args.thrust_n, &check::THRUST)?;
         for (e, f) in engines
             .iter_mut()
             .zip(per_stage("thrust-n", &args.thrust_n, n)?)
@@ -247,7 +325,7 @@ fn designs(args: &SizeArgs) -> Result<(Vec<StageDesign>, Vec<&'static EnginePres
         }
     }
     if !args.isp_s.is_empty() {
-        check("isp-s", &args.isp_s, |v| v > 0.0, "> 0")?;
+        check_limit("isp-s", &args.isp_s, &check::ISP)?;
         for (e, isp) in engines.iter_mut().zip(per_stage("isp-s", &args.isp_s, n)?) {
             e.isp_s = isp;
         }
@@ -256,8 +334,8 @@ fn designs(args: &SizeArgs) -> Result<(Vec<StageDesign>, Vec<&'static EnginePres
         check(
             "thrust-to-weight",
             &args.thrust_to_weight,
-            |v| v > 0.0,
-            "> 0",
+            |v| v > 0.0 && v <= 1e3,
+            "in (0, 1000]",
         )?;
         per_stage("thrust-to-weight", &args.thrust_to_weight, n)?
             .into_iter()
@@ -269,9 +347,8 @@ fn designs(args: &SizeArgs) -> Result<(Vec<StageDesign>, Vec<&'static EnginePres
         } else {
             args.engines.clone()
         };
-        if given.contains(&0) {
-            return Err(input("--engines: every stage needs at least one engine"));
-        }
+        let counts: Vec<f64> = given.iter().map(|&c| f64::from(c)).collect();
+        check_limit("engines", &counts, &check::ENGINE_COUNT)?;
         per_stage("engines", &given, n)?
             .into_iter()
             .map(EngineCount::Fixed)
@@ -324,19 +401,18 @@ fn split_optimally(designs: &mut [StageDesign]) -> Result<(), Failure> {
 
 /// Runs the command.
 pub fn run(args: &SizeArgs) -> Result<(), Failure> {
+    check_limit("payload-kg", &[args.payload_kg], &check::PAYLOAD_MASS)?;
     check("payload-kg", &[args.payload_kg], |v| v > 0.0, "> 0")?;
-    check(
+    check_limit(
         "target-altitude-km",
         &[args.target_altitude_km],
-        |v| v > 0.0,
-        "> 0",
+        &check::TARGET_ALTITUDE,
     )?;
-    check(
-        "pitch-deg",
-        &[args.pitch_deg],
-        |v| v > 0.0 && v < 90.0,
-        "in (0, 90)",
-    )?;
+    check_limit("pitch-deg", &[args.pitch_deg], &check::PITCH)?;
+    check_limit("pitch-bracket-deg", &args.pitch_bracket_deg, &check::PITCH)?;
+    if let Some(path) = &args.write_scenario {
+        crate::inputs::check_out_file("--write-scenario", path)?;
+    }
     let (mut designs, presets) = designs(args)?;
     if args.optimal_split {
         split_optimally(&mut designs)?;
@@ -347,6 +423,7 @@ pub fn run(args: &SizeArgs) -> Result<(), Failure> {
         liftoff_pressure_pa: MarsGlenn::SEED.air(0.0).pressure_pa,
     };
     let sized = size(args.payload_kg, &designs, &conditions).map_err(input)?;
+    check_sized(&sized)?;
 
     let wants_scenario = args.fly || args.write_scenario.is_some();
     if wants_scenario && designs.len() < 2 {

@@ -16,8 +16,9 @@ use crate::args::ScenarioArgs;
 use crate::output::write_file;
 use crate::plot_file::render;
 
-/// Most cases one sweep flies.
-const MAX_CASES: usize = 1_000_000;
+/// Most cases one sweep flies: every case's mission and summary are held until the CSV is
+/// written (about 10 kB a case, 1 GB at the limit).
+pub const MAX_CASES: usize = 100_000;
 
 #[derive(Debug, Args, Clone)]
 pub struct SweepArgs {
@@ -37,7 +38,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
     /// No progress bar.
-    #[arg(long)]
+    #[arg(long, short)]
     pub quiet: bool,
 }
 
@@ -60,10 +61,14 @@ fn parse_values(text: &str) -> Result<Values, String> {
                 return Err(format!("need A ≤ B and STEP > 0, got {text}"));
             }
             // The grid A + i·STEP up to B, with B kept despite rounding (3.5:6.0:0.01 has 251).
-            let n = ((b - a) / step * (1.0 + 1e-12) + 1e-9).floor() as usize + 1;
-            if n > MAX_CASES {
-                return Err(format!("{n} values; at most {MAX_CASES}"));
+            let count = ((b - a) / step * (1.0 + 1e-12) + 1e-9).floor() + 1.0;
+            if !(count <= MAX_CASES as f64) {
+                return Err(format!(
+                    "{} values; at most {MAX_CASES}",
+                    ascent::scenario::number_text(count)
+                ));
             }
+            let n = count as usize;
             // Rounded to 1e-9 of the unit so that 3.5 + 7·0.01 prints as 3.57.
             let round = |x: f64| (x * 1e9).round() / 1e9;
             Ok(Values((0..n).map(|i| round(a + step * i as f64)).collect()))
@@ -124,6 +129,12 @@ fn row(value: &serde_json::Value) -> Vec<String> {
 
 /// Runs the command.
 pub fn run(args: &SweepArgs) -> Result<(), Failure> {
+    if let Some(path) = &args.plot {
+        crate::inputs::check_figure_path("--plot", path)?;
+    }
+    if let Some(path) = &args.out {
+        crate::inputs::check_out_file("--out", path)?;
+    }
     if args.pitch_deg.is_none() && args.target_altitude_km.is_none() {
         return Err(Failure::Input(anyhow!(
             "give --pitch-deg or --target-altitude-km (or both) as VALUE or A:B:STEP"

@@ -73,8 +73,10 @@ struct TargetReport<'a> {
 
 fn finite_km(flag: &str, value: Option<f64>) -> Result<Option<f64>, Failure> {
     match value {
-        Some(v) if !v.is_finite() => Err(Failure::Input(anyhow!(
-            "{flag}: must be a finite number, got {v}"
+        // As a target altitude may be (up to 100,000 km), either side of the surface.
+        Some(v) if !(v.is_finite() && v.abs() <= 1e5) => Err(Failure::Input(anyhow!(
+            "{flag}: must be a finite number in [-1e5, 1e5] km, got {}",
+            ascent::scenario::number_text(v)
         ))),
         _ => Ok(value),
     }
@@ -88,6 +90,9 @@ pub fn run(args: &TargetArgs) -> Result<(), Failure> {
         target_altitude_km: args.target_altitude_km,
     };
     let (mut scenario, mission) = picked.mission()?;
+    if let Some(path) = &args.write {
+        crate::inputs::check_out_file("--write", path)?;
+    }
     let min_periapsis_km = finite_km("--min-periapsis-km", args.min_periapsis_km)?;
     let max_apoapsis_km = finite_km("--max-apoapsis-km", args.max_apoapsis_km)?;
     let constraints: Vec<OrbitConstraint> = min_periapsis_km

@@ -105,6 +105,17 @@ pub enum AtmosphereModel {
 }
 
 impl AtmosphereModel {
+    /// The model's name as a scenario's `atmosphere.model` writes it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            AtmosphereModel::Vacuum => "vacuum",
+            AtmosphereModel::MarsGlenn(_) => "mars_glenn",
+            AtmosphereModel::Exponential(_) => "exponential",
+            AtmosphereModel::Table(_) => "table",
+            AtmosphereModel::Us76 => "us76",
+        }
+    }
+
     fn model(&self) -> &dyn Atmosphere {
         match self {
             AtmosphereModel::Vacuum => &Vacuum,

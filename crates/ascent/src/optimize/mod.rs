@@ -103,6 +103,9 @@ pub enum OptimizeError {
         option: &'static str,
         reason: String,
     },
+    /// The vehicle has no stages: an unpowered flight has no steering to optimise.
+    #[error("nothing to optimise: the vehicle has no stages (an unpowered flight has no steering)")]
+    Unpowered,
     #[error("the optimiser stopped without a solution: {0}")]
     Solver(String),
     #[error(
@@ -171,11 +174,56 @@ const MAX_EVALUATIONS: usize = 3000;
 /// The first guess of a free coast (s).
 const COAST_GUESS_S: f64 = 100.0;
 
+/// Most control intervals per stage: the finite-difference Jacobian flies the trajectory once
+/// per unknown, so the cost grows as the square of the intervals (the default 20 take a few
+/// seconds on the seed; 100 take about 25 times as long).
+pub const MAX_CONTROL_INTERVALS: usize = 100;
+
+/// Most shooting segments per stage.
+pub const MAX_SEGMENTS_PER_STAGE: usize = 50;
+
+/// Most fixed integration steps per control interval.
+pub const MAX_STEPS_PER_INTERVAL: usize = 100;
+
+/// Checks what the transcription's size depends on before anything is allocated or flown.
+fn check_entry(mission: &Mission, grid: &Grid) -> Result<(), OptimizeError> {
+    if mission.vehicle.stages.is_empty() {
+        return Err(OptimizeError::Unpowered);
+    }
+    let bounds = [
+        (
+            "control_intervals",
+            grid.control_intervals,
+            MAX_CONTROL_INTERVALS,
+        ),
+        (
+            "segments_per_stage",
+            grid.segments_per_stage,
+            MAX_SEGMENTS_PER_STAGE,
+        ),
+        (
+            "steps_per_interval",
+            grid.steps_per_interval,
+            MAX_STEPS_PER_INTERVAL,
+        ),
+    ];
+    for (option, value, max) in bounds {
+        if !(1..=max).contains(&value) {
+            return Err(OptimizeError::Option {
+                option,
+                reason: format!("must be in [1, {max}], got {value}"),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Computes the minimum-propellant ascent of `mission`'s vehicle to its target orbit.
 pub fn optimal_ascent(
     mission: &Mission,
     options: &AscentOptions,
 ) -> Result<OptimalAscent, OptimizeError> {
+    check_entry(mission, &options.grid)?;
     let tr = Transcription::new(mission, options)?;
     let guide = mission.fly(&FlyOptions {
         record_step_s: Some(1.0),

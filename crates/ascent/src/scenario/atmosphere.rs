@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::AtmosphereSpec;
-use super::check::{ScenarioError, check, invalid, positive};
+use super::check::{self, ScenarioError, invalid};
 use crate::atmosphere::{
     AtmosphereModel, AtmosphereTable, Exponential, MARS_GAMMA, MARS_GAS_CONSTANT,
 };
@@ -37,7 +37,7 @@ fn default_heat_capacity_ratio() -> f64 {
 }
 
 /// Rows of altitude, temperature, pressure and density, inline or from a CSV file.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AtmosphereTableSpec {
     /// CSV file with the columns `altitude_km`, `temperature_k`, `pressure_pa`,
@@ -56,6 +56,20 @@ pub struct AtmosphereTableSpec {
     /// γ for the speed of sound √(γ p/ρ) (default 1.29, CO₂).
     #[serde(default = "default_heat_capacity_ratio")]
     pub heat_capacity_ratio: f64,
+}
+
+impl Default for AtmosphereTableSpec {
+    /// No rows, and the same γ as a table written without `heat_capacity_ratio`.
+    fn default() -> Self {
+        AtmosphereTableSpec {
+            file: None,
+            altitude_km: Vec::new(),
+            temperature_k: Vec::new(),
+            pressure_pa: Vec::new(),
+            density_kg_m3: Vec::new(),
+            heat_capacity_ratio: default_heat_capacity_ratio(),
+        }
+    }
 }
 
 /// The CSV columns of a table file, in the order of [`AtmosphereTableSpec`]'s arrays.
@@ -158,19 +172,18 @@ impl AtmosphereSpec {
         };
         let key = |k: &str| format!("atmosphere.exponential.{k}");
         Ok(AtmosphereModel::Exponential(Exponential {
-            surface_density_kg_m3: positive(
-                &key("surface_density_kg_m3"),
-                e.surface_density_kg_m3,
+            surface_density_kg_m3: check::SURFACE_DENSITY
+                .check(&key("surface_density_kg_m3"), e.surface_density_kg_m3)?,
+            scale_height_m: check::SCALE_HEIGHT.to_si(
+                &key("scale_height_km"),
+                e.scale_height_km,
+                1e3,
             )?,
-            scale_height_m: positive(&key("scale_height_km"), e.scale_height_km)? * 1e3,
-            temperature_k: positive(&key("temperature_k"), e.temperature_k)?,
-            gas_constant_j_kg_k: positive(&key("gas_constant_j_kg_k"), e.gas_constant_j_kg_k)?,
-            heat_capacity_ratio: check(
-                &key("heat_capacity_ratio"),
-                e.heat_capacity_ratio,
-                |v| v > 1.0,
-                "> 1",
-            )?,
+            temperature_k: check::TEMPERATURE.check(&key("temperature_k"), e.temperature_k)?,
+            gas_constant_j_kg_k: check::GAS_CONSTANT
+                .check(&key("gas_constant_j_kg_k"), e.gas_constant_j_kg_k)?,
+            heat_capacity_ratio: check::HEAT_CAPACITY_RATIO
+                .check(&key("heat_capacity_ratio"), e.heat_capacity_ratio)?,
         }))
     }
 
@@ -197,12 +210,16 @@ impl AtmosphereSpec {
                 ),
             ));
         }
+        let gamma = check::HEAT_CAPACITY_RATIO.check(
+            "atmosphere.table.heat_capacity_ratio",
+            t.heat_capacity_ratio,
+        )?;
         let table = AtmosphereTable::new(
             t.altitude_km.iter().map(|h| h * 1e3).collect(),
             t.temperature_k.clone(),
             t.pressure_pa.clone(),
             t.density_kg_m3.clone(),
-            t.heat_capacity_ratio,
+            gamma,
         )
         .map_err(|e| {
             let column = match e.column {

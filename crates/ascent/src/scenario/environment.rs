@@ -4,7 +4,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::atmosphere::{AtmosphereTableSpec, ExponentialSpec};
-use super::check::{ScenarioError, check, invalid, positive};
+use super::check::{self, ScenarioError, check, invalid, number_text};
 use crate::atmosphere::{AtmosphereModel, MarsGlenn};
 use crate::azimuth::{self, AzimuthBranch, LaunchAzimuth};
 use crate::body::{self, Body, GravityModel};
@@ -177,15 +177,11 @@ impl BodySpec {
             body.flattening = 0.0;
             body.j2 = 0.0;
         }
-        body.gm_m3_s2 = positive("body.gm_m3_s2", gm)?;
-        body.equatorial_radius_m = positive("body.equatorial_radius_km", radius_km)? * 1e3;
+        body.gm_m3_s2 = check::GM.check("body.gm_m3_s2", gm)?;
+        body.equatorial_radius_m =
+            check::EQUATORIAL_RADIUS.to_si("body.equatorial_radius_km", radius_km, 1e3)?;
         if let Some(f) = self.flattening {
-            body.flattening = check(
-                "body.flattening",
-                f,
-                |v| (0.0..0.5).contains(&v),
-                "in [0, 0.5)",
-            )?;
+            body.flattening = check::FLATTENING.check("body.flattening", f)?;
         }
         // Keep the preset's rate bit for bit unless the rotation is given.
         match (self.rotation_period_s, self.rotation_rate_rad_s) {
@@ -196,11 +192,13 @@ impl BodySpec {
                 ));
             }
             (Some(period), None) => {
+                let period = check::ROTATION_PERIOD.check("body.rotation_period_s", period)?;
                 let period = check("body.rotation_period_s", period, |v| v != 0.0, "non-zero")?;
                 body.rotation_rate_rad_s = 2.0 * std::f64::consts::PI / period;
             }
             (None, Some(rate)) => {
-                body.rotation_rate_rad_s = check("body.rotation_rate_rad_s", rate, |_| true, "")?;
+                body.rotation_rate_rad_s =
+                    check::ROTATION_RATE.check("body.rotation_rate_rad_s", rate)?;
             }
             (None, None) if custom => {
                 return Err(invalid(
@@ -210,13 +208,28 @@ impl BodySpec {
             }
             (None, None) => {}
         }
+        // At ω² R = μ/R² the equator's centrifugal acceleration equals gravity: a body turning
+        // that fast flies apart, and no pad on its equator holds a vehicle.
+        let breakup_rate = (body.gm_m3_s2 / body.equatorial_radius_m.powi(3)).sqrt();
+        if body.rotation_rate_rad_s.abs() >= breakup_rate {
+            let key = if self.rotation_period_s.is_some() {
+                "body.rotation_period_s"
+            } else {
+                "body.rotation_rate_rad_s"
+            };
+            return Err(invalid(
+                key,
+                format!(
+                    "a rotation rate of {} rad/s is at or above the body's break-up rate \
+                     √(μ/R³) = {} rad/s (a period of {} s)",
+                    number_text(body.rotation_rate_rad_s),
+                    number_text(breakup_rate),
+                    number_text(std::f64::consts::TAU / breakup_rate)
+                ),
+            ));
+        }
         if let Some(j2) = self.j2 {
-            body.j2 = check(
-                "body.j2",
-                j2,
-                |v| v.abs() < 0.1,
-                "a small number (|J2| < 0.1)",
-            )?;
+            body.j2 = check::J2.check("body.j2", j2)?;
         }
         body.gravity_model = match self.gravity.as_deref() {
             None | Some("j2") => GravityModel::Central,
@@ -252,14 +265,13 @@ impl AtmosphereSpec {
             "exponential" => self.exponential_model(),
             "table" => self.table_model(),
             "mars_glenn" => {
-                let top_km = check(
+                let top_m = check::VACUUM_ABOVE.to_si(
                     "atmosphere.vacuum_above_km",
                     self.vacuum_above_km.unwrap_or(100.0),
-                    |v| v > 0.0,
-                    "> 0",
+                    1e3,
                 )?;
                 Ok(AtmosphereModel::MarsGlenn(MarsGlenn {
-                    vacuum_above_m: Some(top_km * 1e3),
+                    vacuum_above_m: Some(top_m),
                 }))
             }
             "vacuum" | "us76" => {
@@ -286,20 +298,16 @@ impl AtmosphereSpec {
 }
 
 /// Geodetic latitude, longitude and height checked under `key` (`launch` or `initial_state`).
-fn geodetic(key: &str, lat: f64, lon: f64, alt: f64) -> Result<Geodetic, ScenarioError> {
-    let lat = check(
-        &format!("{key}.latitude_deg"),
-        lat,
-        |v| (-90.0..=90.0).contains(&v),
-        "in [-90, 90]",
-    )?;
-    let lon = check(
-        &format!("{key}.longitude_deg"),
-        lon,
-        |v| (-360.0..=360.0).contains(&v),
-        "in [-360, 360]",
-    )?;
-    let alt = check(&format!("{key}.altitude_m"), alt, |v| v >= 0.0, ">= 0")?;
+fn geodetic(
+    key: &str,
+    lat: f64,
+    lon: f64,
+    alt: f64,
+    altitude: &check::Limit,
+) -> Result<Geodetic, ScenarioError> {
+    let lat = check::LATITUDE.check(&format!("{key}.latitude_deg"), lat)?;
+    let lon = check::LONGITUDE.check(&format!("{key}.longitude_deg"), lon)?;
+    let alt = altitude.check(&format!("{key}.altitude_m"), alt)?;
     Ok(Geodetic {
         latitude_rad: lat.to_radians(),
         longitude_rad: lon.to_radians(),
@@ -320,6 +328,7 @@ impl LaunchSpec {
             self.latitude_deg,
             self.longitude_deg,
             self.altitude_m,
+            &check::LAUNCH_ALTITUDE,
         )?;
         let mut site = LaunchSite {
             latitude_rad: g.latitude_rad,
@@ -346,12 +355,7 @@ impl LaunchSpec {
                          (they choose a solved one)",
                     ));
                 }
-                let az = check(
-                    "launch.azimuth_deg",
-                    az,
-                    |v| (0.0..360.0).contains(&v),
-                    "in [0, 360)",
-                )?;
+                let az = check::AZIMUTH.check("launch.azimuth_deg", az)?;
                 site.azimuth_rad = az.to_radians();
                 LaunchAzimuth::Given
             }
@@ -395,32 +399,28 @@ impl TargetSpec {
             }
             return Ok(TargetOrbit::default());
         }
-        let altitude_m = check(
-            "target.altitude_km",
-            self.altitude_km,
-            |v| v > 0.0,
-            "> 0 (above the surface; required for a vehicle with stages)",
-        )? * 1e3;
+        // Required for a vehicle with stages: the default 0 is refused here.
+        let altitude_m =
+            check::TARGET_ALTITUDE.to_si("target.altitude_km", self.altitude_km, 1e3)?;
         let apoapsis_altitude_m = match self.apoapsis_altitude_km {
-            Some(h) => Some(
+            Some(h) => {
+                let key = "target.apoapsis_altitude_km";
+                let h = check::TARGET_APOAPSIS.to_si(key, h, 1e3)?;
                 check(
-                    "target.apoapsis_altitude_km",
-                    h,
-                    |v| v * 1e3 >= altitude_m,
+                    key,
+                    h / 1e3,
+                    |_| h >= altitude_m,
                     "at least `target.altitude_km` (the periapsis)",
-                )? * 1e3,
-            ),
+                )?;
+                Some(h)
+            }
             None => None,
         };
         let inclination_rad = match self.inclination_deg {
             Some(i) => Some(
-                check(
-                    "target.inclination_deg",
-                    i,
-                    |v| (0.0..=180.0).contains(&v),
-                    "in [0, 180]",
-                )?
-                .to_radians(),
+                check::INCLINATION
+                    .check("target.inclination_deg", i)?
+                    .to_radians(),
             ),
             None => None,
         };
@@ -432,14 +432,10 @@ impl TargetSpec {
                 ));
             }
             Some(node) => Some(
-                check(
-                    "target.ascending_node_deg",
-                    node,
-                    |v| (-360.0..=360.0).contains(&v),
-                    "in [-360, 360]",
-                )?
-                .to_radians()
-                .rem_euclid(std::f64::consts::TAU),
+                check::ASCENDING_NODE
+                    .check("target.ascending_node_deg", node)?
+                    .to_radians()
+                    .rem_euclid(std::f64::consts::TAU),
             ),
             None => None,
         };
@@ -460,9 +456,12 @@ impl InitialStateSpec {
         body: &Body,
     ) -> Result<(InitialCondition, LaunchSite), ScenarioError> {
         let key = "initial_state";
-        let vector = |name: &str, v: [f64; 3]| -> Result<Vector3<f64>, ScenarioError> {
+        let vector = |name: &str,
+                      limit: &check::Limit,
+                      v: [f64; 3]|
+         -> Result<Vector3<f64>, ScenarioError> {
             for (i, x) in v.iter().enumerate() {
-                check(&format!("{key}.{name}[{}]", i + 1), *x, |_| true, "")?;
+                limit.check(&format!("{key}.{name}[{}]", i + 1), *x)?;
             }
             Ok(Vector3::from(v))
         };
@@ -475,17 +474,18 @@ impl InitialStateSpec {
         let inertial_form = (self.position_m, self.velocity_m_s);
         let (r, v) = match (geodetic_form, inertial_form) {
             ((Some(lat), Some(lon), Some(alt), Some(v_ned)), (None, None)) => {
-                let g = geodetic(key, lat, lon, alt)?;
+                let g = geodetic(key, lat, lon, alt, &check::INITIAL_ALTITUDE)?;
                 let r = body.geodetic_to_fixed(&g);
-                let v = body.velocity_from_ned(&r, &vector("velocity_ned_m_s", v_ned)?);
+                let v_ned = vector("velocity_ned_m_s", &check::INITIAL_VELOCITY, v_ned)?;
+                let v = body.velocity_from_ned(&r, &v_ned);
                 (r, v)
             }
             ((None, None, None, None), (Some(r), Some(v))) => {
-                let r = vector("position_m", r)?;
+                let r = vector("position_m", &check::INITIAL_POSITION, r)?;
                 if body.altitude_m(&r) < 0.0 {
                     return Err(invalid(format!("{key}.position_m"), "is below the surface"));
                 }
-                (r, vector("velocity_m_s", v)?)
+                (r, vector("velocity_m_s", &check::INITIAL_VELOCITY, v)?)
             }
             _ => {
                 return Err(invalid(

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check::{ScenarioError, check, invalid, positive};
+use super::check::{self, ScenarioError, invalid};
 use crate::guidance::{
     FreeRange, GuidanceLaw, LiftoffProgram, LinearTangentSettings, PegSettings, SteeringTable,
     TangentCoefficients, TangentEpoch, ThrottleLimits,
@@ -103,16 +103,17 @@ pub struct ThrottleLimitsSpec {
 
 impl ThrottleLimitsSpec {
     pub(super) fn to_limits(&self) -> Result<ThrottleLimits, ScenarioError> {
-        let limit = |key: &str, v: Option<f64>| {
-            v.map(|v| positive(&format!("throttle_limits.{key}"), v))
-                .transpose()
-        };
         Ok(ThrottleLimits {
-            max_g_load: limit("max_g_load", self.max_g_load)?,
-            max_dynamic_pressure_pa: limit(
-                "max_dynamic_pressure_pa",
-                self.max_dynamic_pressure_pa,
-            )?,
+            max_g_load: self
+                .max_g_load
+                .map(|v| check::MAX_G_LOAD.check("throttle_limits.max_g_load", v))
+                .transpose()?,
+            max_dynamic_pressure_pa: self
+                .max_dynamic_pressure_pa
+                .map(|v| {
+                    check::MAX_DYNAMIC_PRESSURE.check("throttle_limits.max_dynamic_pressure_pa", v)
+                })
+                .transpose()?,
         })
     }
 }
@@ -135,13 +136,9 @@ fn default_peg_freeze_s() -> f64 {
 
 /// A pitch-over angle from vertical, in (0°, 90°), to radians.
 fn pitch_rad(key: &str, pitch_deg: f64) -> Result<f64, ScenarioError> {
-    Ok(check(
-        &format!("{key}.pitch_deg"),
-        pitch_deg,
-        |v| v > 0.0 && v < 90.0,
-        "in (0, 90) degrees from vertical",
-    )?
-    .to_radians())
+    Ok(check::PITCH
+        .check(&format!("{key}.pitch_deg"), pitch_deg)?
+        .to_radians())
 }
 
 impl GuidanceSpec {
@@ -198,13 +195,12 @@ impl GuidanceSpec {
                 vertical_rise_m,
             } => Ok(GuidanceLaw::SeedGravityTurn {
                 pitch_rad: pitch_rad(key, pitch_deg)?,
-                vertical_rise_m: positive(&format!("{key}.vertical_rise_m"), vertical_rise_m)?,
+                vertical_rise_m: check::VERTICAL_RISE
+                    .check(&format!("{key}.vertical_rise_m"), vertical_rise_m)?,
             }),
             GuidanceSpec::SeedExplicit { terminal_freeze_s } => Ok(GuidanceLaw::SeedExplicit {
-                terminal_freeze_s: positive(
-                    &format!("{key}.terminal_freeze_s"),
-                    terminal_freeze_s,
-                )?,
+                terminal_freeze_s: check::SEED_FREEZE
+                    .check(&format!("{key}.terminal_freeze_s"), terminal_freeze_s)?,
             }),
             GuidanceSpec::Peg {
                 cycle_s,
@@ -231,26 +227,18 @@ impl GuidanceSpec {
                     }
                     (Some(pitch), rise, engage) => Some(LiftoffProgram {
                         pitch_rad: pitch_rad(key, pitch)?,
-                        vertical_rise_m: positive(
+                        vertical_rise_m: check::VERTICAL_RISE.check(
                             &format!("{key}.vertical_rise_m"),
                             rise.unwrap_or_else(default_vertical_rise_m),
                         )?,
-                        engage_time_s: check(
-                            &format!("{key}.engage_time_s"),
-                            engage.unwrap_or(0.0),
-                            |v| v >= 0.0,
-                            ">= 0",
-                        )?,
+                        engage_time_s: check::ENGAGE_TIME
+                            .check(&format!("{key}.engage_time_s"), engage.unwrap_or(0.0))?,
                     }),
                 };
                 Ok(GuidanceLaw::Peg(PegSettings {
-                    cycle_s: positive(&format!("{key}.cycle_s"), cycle_s)?,
-                    terminal_freeze_s: check(
-                        &format!("{key}.terminal_freeze_s"),
-                        terminal_freeze_s,
-                        |v| v >= 0.0,
-                        ">= 0",
-                    )?,
+                    cycle_s: check::PEG_CYCLE.check(&format!("{key}.cycle_s"), cycle_s)?,
+                    terminal_freeze_s: check::PEG_FREEZE
+                        .check(&format!("{key}.terminal_freeze_s"), terminal_freeze_s)?,
                     free_range: match free_range {
                         FreeRangeSpec::Transversality => FreeRange::Transversality,
                         FreeRangeSpec::Upfg => FreeRange::Upfg,
@@ -265,11 +253,10 @@ impl GuidanceSpec {
                 b_per_s,
                 c_per_s,
             } => {
-                let finite = |name: &str, v: f64| check(&format!("{key}.{name}"), v, |_| true, "");
                 let coefficients = match (a, b_per_s) {
                     (Some(a), Some(b)) => Some(TangentCoefficients {
-                        a: finite("a", a)?,
-                        b_per_s: finite("b_per_s", b)?,
+                        a: check::TANGENT_A.check(&format!("{key}.a"), a)?,
+                        b_per_s: check::TANGENT_B.check(&format!("{key}.b_per_s"), b)?,
                     }),
                     (None, None) => None,
                     (Some(_), None) | (None, Some(_)) => {
@@ -285,7 +272,7 @@ impl GuidanceSpec {
                         TangentEpochSpec::Liftoff => TangentEpoch::Liftoff,
                     },
                     coefficients,
-                    c_per_s: finite("c_per_s", c_per_s)?,
+                    c_per_s: check::TANGENT_C.check(&format!("{key}.c_per_s"), c_per_s)?,
                 }))
             }
         }

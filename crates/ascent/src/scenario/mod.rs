@@ -10,9 +10,10 @@ use crate::azimuth::LaunchAzimuth;
 use crate::guidance::{GuidanceLaw, ThrottleLimits};
 use crate::launch::InitialCondition;
 use crate::mission::Mission;
+use crate::vehicle::Vehicle;
 
 mod atmosphere;
-mod check;
+pub mod check;
 mod dispersions;
 mod environment;
 mod guidance;
@@ -21,7 +22,7 @@ mod sized;
 mod vehicle;
 
 pub use atmosphere::{AtmosphereTableSpec, ExponentialSpec, TABLE_CSV_COLUMNS};
-pub use check::ScenarioError;
+pub use check::{LIMITS, Limit, MAX_OUTPUT_ROWS, Range, ScenarioError, number_text};
 pub use dispersions::{
     AtmosphereDispersionsSpec, DispersionSpec, DispersionsSpec, EngineDispersionsSpec,
     EngineOutSpec, GuidanceDispersionsSpec, StageDispersionsSpec,
@@ -32,7 +33,7 @@ pub use run::{ConstantsSpec, EndSpec, IntegratorSpec, OutputSpec};
 pub use sized::SizedScenario;
 pub use vehicle::{AerodynamicsSpec, EngineSpec, MachTableSpec, StageSpec, VehicleSpec};
 
-use check::{check, invalid, positive};
+use check::invalid;
 
 /// The built-in seed scenario (the file `examples/seed.toml`).
 pub const SEED_SCENARIO_TOML: &str = include_str!("../../../../examples/seed.toml");
@@ -116,6 +117,13 @@ impl Scenario {
         let body = self.body.to_body()?;
         let atmosphere = match &self.atmosphere {
             Some(spec) => spec.to_model()?,
+            None if self.body.preset.as_deref() == Some("custom") => {
+                return Err(invalid(
+                    "atmosphere.model",
+                    "a `custom` body has no atmosphere of its own: name one in an \
+                     [atmosphere] table (model = \"vacuum\" for none)",
+                ));
+            }
             None => self.body.default_atmosphere().to_model()?,
         };
         let target = self.target.to_target(!self.stages.is_empty())?;
@@ -135,7 +143,7 @@ impl Scenario {
                 (site, LaunchAzimuth::Given, initial)
             }
         };
-        let g0 = positive(
+        let g0 = check::STANDARD_GRAVITY.check(
             "constants.standard_gravity_m_s2",
             self.constants.standard_gravity_m_s2,
         )?;
@@ -165,13 +173,16 @@ impl Scenario {
             ));
         }
         let integrator = self.integrator.to_options()?;
-        let output_step_s = positive("output.step_s", self.output.step_s)?;
-        let coast_until_s = check(
-            "output.coast_until_s",
-            self.output.coast_until_s,
-            |v| v >= 0.0,
-            ">= 0",
-        )?;
+        let output_step_s = check::OUTPUT_STEP.check("output.step_s", self.output.step_s)?;
+        let coast_until_s =
+            check::COAST_UNTIL.check("output.coast_until_s", self.output.coast_until_s)?;
+        let end = self.end.to_conditions()?;
+        check_output_rows(&vehicle, output_step_s, coast_until_s, end.time_s)?;
+        let throttle_limits = self
+            .throttle_limits
+            .as_ref()
+            .map_or(Ok(ThrottleLimits::default()), ThrottleLimitsSpec::to_limits)?;
+        check_throttle_limits_can_act(&throttle_limits, &vehicle)?;
         let mission = Mission {
             name: self.name.clone(),
             body,
@@ -184,19 +195,74 @@ impl Scenario {
             target,
             vehicle,
             guidance,
-            throttle_limits: self
-                .throttle_limits
-                .as_ref()
-                .map_or(Ok(ThrottleLimits::default()), ThrottleLimitsSpec::to_limits)?,
+            throttle_limits,
             integrator,
             standard_gravity_m_s2: g0,
             output_step_s,
             coast_until_s,
-            end: self.end.to_conditions()?,
+            end,
         };
         self.to_dispersions(&mission)?;
         Ok(mission)
     }
+}
+
+/// Refuses an output grid that would record more than [`MAX_OUTPUT_ROWS`] rows over the longest
+/// the flight can last: every burn at its lowest throttle after its coast, and the coast to
+/// `coast_until_s` (or up to the `[end]` time).
+fn check_output_rows(
+    vehicle: &Vehicle,
+    step_s: f64,
+    coast_until_s: f64,
+    end_time_s: Option<f64>,
+) -> Result<(), ScenarioError> {
+    let burns_s: f64 = vehicle
+        .stages
+        .iter()
+        .map(|s| s.ignition_delay_s + s.burn_time_s() / s.engine.min_throttle)
+        .sum();
+    let mut horizon_s = burns_s.max(coast_until_s);
+    if let Some(t) = end_time_s {
+        horizon_s = horizon_s.min(t);
+    }
+    let rows = horizon_s / step_s;
+    if rows > MAX_OUTPUT_ROWS {
+        return Err(invalid(
+            "output.step_s",
+            format!(
+                "{} s over a flight of up to {} s would record {} trajectory rows, more than \
+                 the limit of {} (see docs/limits.md): give a step of at least {} s, or an \
+                 earlier `output.coast_until_s`",
+                number_text(step_s),
+                number_text(horizon_s),
+                number_text(rows.ceil()),
+                number_text(MAX_OUTPUT_ROWS),
+                number_text(horizon_s / MAX_OUTPUT_ROWS)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A throttle limit needs an engine that can throttle: with every `min_throttle` at 1 it
+/// would never act, silently.
+fn check_throttle_limits_can_act(
+    limits: &ThrottleLimits,
+    vehicle: &Vehicle,
+) -> Result<(), ScenarioError> {
+    let key = match (limits.max_g_load, limits.max_dynamic_pressure_pa) {
+        (Some(_), _) => "throttle_limits.max_g_load",
+        (None, Some(_)) => "throttle_limits.max_dynamic_pressure_pa",
+        (None, None) => return Ok(()),
+    };
+    if vehicle.stages.iter().all(|s| s.engine.min_throttle >= 1.0) {
+        return Err(invalid(
+            key,
+            "cannot act: no stage's engine can throttle (every `min_throttle` is 1, the \
+             default); give the engines a `min_throttle` below 1",
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check::{ScenarioError, check, invalid};
+use super::check::{self, ScenarioError, invalid};
 use crate::mission::EndConditions;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -91,11 +91,11 @@ impl EndSpec {
     pub(super) fn to_conditions(&self) -> Result<EndConditions, ScenarioError> {
         Ok(EndConditions {
             time_s: match self.time_s {
-                Some(t) => Some(check("end.time_s", t, |v| v > 0.0, "> 0")?),
+                Some(t) => Some(check::END_TIME.check("end.time_s", t)?),
                 None => None,
             },
             altitude_m: match self.altitude_km {
-                Some(h) => Some(check("end.altitude_km", h, |v| v >= 0.0, ">= 0")? * 1e3),
+                Some(h) => Some(check::END_ALTITUDE.to_si("end.altitude_km", h, 1e3)?),
                 None => None,
             },
         })
@@ -134,14 +134,13 @@ impl IntegratorSpec {
                 ));
             }
         };
-        let tolerance = |key: &str, v: f64| check(key, v, |v| v > 0.0 && v < 1.0, "in (0, 1)");
-        if self.max_steps == 0 {
-            return Err(invalid("integrator.max_steps", "must be at least 1"));
-        }
+        // As a float, so that the range check sees the whole number (a usize above 2⁵³ rounds,
+        // but stays far outside the range).
+        check::MAX_STEPS.check("integrator.max_steps", self.max_steps as f64)?;
         Ok(ode::Options {
             method,
-            rtol: tolerance("integrator.rtol", self.rtol)?,
-            atol: tolerance("integrator.atol", self.atol)?,
+            rtol: check::RTOL.check("integrator.rtol", self.rtol)?,
+            atol: check::ATOL.check("integrator.atol", self.atol)?,
             max_steps: self.max_steps,
             ..ode::Options::default()
         })

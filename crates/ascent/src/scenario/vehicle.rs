@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check::{ScenarioError, check, invalid, positive};
+use super::check::{self, ScenarioError, check, invalid, number_text};
 use super::{GuidanceSpec, Scenario};
 use crate::aerodynamics::{Aerodynamics, DragCoefficient, MachTable};
 use crate::propulsion::{ENGINE_PRESETS, Engine, EnginePreset};
@@ -109,29 +109,39 @@ pub struct EngineSpec {
 impl Scenario {
     /// Resolves stage masses from the top of the stack down.
     pub(super) fn vehicle(&self, g0: f64) -> Result<Vehicle, ScenarioError> {
-        let payload = if self.stages.is_empty() {
+        let key = "vehicle.payload_mass_kg";
+        let payload = check::PAYLOAD_MASS.check(key, self.vehicle.payload_mass_kg)?;
+        if self.stages.is_empty() && payload == 0.0 {
             // An unpowered vehicle: the payload is all there is.
-            positive("vehicle.payload_mass_kg", self.vehicle.payload_mass_kg)?
-        } else {
-            check(
-                "vehicle.payload_mass_kg",
-                self.vehicle.payload_mass_kg,
-                |v| v >= 0.0,
-                ">= 0",
-            )?
-        };
+            return Err(invalid(key, "must be > 0 for a vehicle without stages"));
+        }
         let mut carried = payload;
         let mut stages = Vec::with_capacity(self.stages.len());
         for (k, spec) in self.stages.iter().enumerate().rev() {
             let key = format!("stage[{}]", k + 1);
             let engine = spec.engine.to_engine(&format!("{key}.engine"), g0)?;
-            if spec.engine_count == 0 {
-                return Err(invalid(format!("{key}.engine_count"), "must be at least 1"));
-            }
+            check::ENGINE_COUNT
+                .check(&format!("{key}.engine_count"), f64::from(spec.engine_count))?;
             let mass_flow = f64::from(spec.engine_count) * engine.mass_flow_kg_s();
             let propellant = match (spec.propellant_mass_kg, spec.burn_time_s) {
-                (Some(p), None) => positive(&format!("{key}.propellant_mass_kg"), p)?,
-                (None, Some(t)) => positive(&format!("{key}.burn_time_s"), t)? * mass_flow,
+                (Some(p), None) => {
+                    check::PROPELLANT_MASS.check(&format!("{key}.propellant_mass_kg"), p)?
+                }
+                (None, Some(t)) => {
+                    let name = format!("{key}.burn_time_s");
+                    let p = check::BURN_TIME.check(&name, t)? * mass_flow;
+                    check(
+                        &name,
+                        t,
+                        |_| check::PROPELLANT_MASS.range.contains(p),
+                        &format!(
+                            "a burn whose propellant ({} kg) is in {} kg",
+                            number_text(p),
+                            check::PROPELLANT_MASS.range
+                        ),
+                    )?;
+                    p
+                }
                 _ => {
                     return Err(invalid(
                         &key,
@@ -141,7 +151,7 @@ impl Scenario {
             };
             let dry = match (spec.initial_mass_kg, spec.dry_mass_kg) {
                 (Some(m0), None) => {
-                    let m0 = positive(&format!("{key}.initial_mass_kg"), m0)?;
+                    let m0 = check::INITIAL_MASS.check(&format!("{key}.initial_mass_kg"), m0)?;
                     let dry = m0 - propellant - carried;
                     if dry <= 0.0 {
                         return Err(invalid(
@@ -154,7 +164,7 @@ impl Scenario {
                     }
                     dry
                 }
-                (None, Some(d)) => positive(&format!("{key}.dry_mass_kg"), d)?,
+                (None, Some(d)) => check::STAGE_DRY_MASS.check(&format!("{key}.dry_mass_kg"), d)?,
                 _ => {
                     return Err(invalid(
                         &key,
@@ -163,8 +173,18 @@ impl Scenario {
                 }
             };
             carried += dry + propellant;
+            if carried > check::INITIAL_MASS.range.high {
+                return Err(invalid(
+                    format!("{key}.initial_mass_kg"),
+                    format!(
+                        "the stack at this stage's ignition weighs {} kg, more than {} kg",
+                        number_text(carried),
+                        number_text(check::INITIAL_MASS.range.high)
+                    ),
+                ));
+            }
             let delay = format!("{key}.ignition_delay_s");
-            let ignition_delay_s = check(&delay, spec.ignition_delay_s, |v| v >= 0.0, ">= 0")?;
+            let ignition_delay_s = check::IGNITION_DELAY.check(&delay, spec.ignition_delay_s)?;
             if k == 0 && ignition_delay_s > 0.0 {
                 return Err(invalid(delay, "stage 1 ignites at lift-off"));
             }
@@ -181,9 +201,14 @@ impl Scenario {
             });
         }
         stages.reverse();
+        // The table is validated also with `drag = false`: a value is valid or not whether or
+        // not the flight uses it (and the scenario written with a run keeps it).
         let aerodynamics = match &self.aerodynamics {
-            Some(a) if a.drag => Some(a.to_aerodynamics()?),
-            _ => None,
+            Some(a) => {
+                let aero = a.to_aerodynamics()?;
+                a.drag.then_some(aero)
+            }
+            None => None,
         };
         Ok(Vehicle {
             payload_mass_kg: payload,
@@ -197,12 +222,9 @@ impl AerodynamicsSpec {
     fn to_aerodynamics(&self) -> Result<Aerodynamics, ScenarioError> {
         let drag_coefficient = match (self.drag_coefficient, &self.mach_table) {
             // C_D = 0 is a drag-free body that still has an area (a check-case's sphere).
-            (Some(cd), None) => DragCoefficient::Constant(check(
-                "aerodynamics.drag_coefficient",
-                cd,
-                |v| v >= 0.0,
-                ">= 0",
-            )?),
+            (Some(cd), None) => DragCoefficient::Constant(
+                check::DRAG_COEFFICIENT.check("aerodynamics.drag_coefficient", cd)?,
+            ),
             (None, Some(t)) => DragCoefficient::Mach(
                 MachTable::new(t.mach.clone(), t.drag_coefficient.clone())
                     .map_err(|e| invalid("aerodynamics.mach_table", e.0))?,
@@ -215,7 +237,8 @@ impl AerodynamicsSpec {
             }
         };
         Ok(Aerodynamics {
-            reference_area_m2: positive("aerodynamics.reference_area_m2", self.reference_area_m2)?,
+            reference_area_m2: check::REFERENCE_AREA
+                .check("aerodynamics.reference_area_m2", self.reference_area_m2)?,
             drag_coefficient,
         })
     }
@@ -240,30 +263,29 @@ impl EngineSpec {
                 .or(preset)
                 .ok_or_else(|| invalid(k(name), "required (or give a `preset` that has it)"))
         };
-        let thrust = positive(
+        let thrust = check::THRUST.check(
             &k("thrust_n"),
             required("thrust_n", self.thrust_n, base.as_ref().map(|e| e.thrust_n))?,
         )?;
-        let isp = positive(
+        let isp = check::ISP.check(
             &k("isp_s"),
             required("isp_s", self.isp_s, base.as_ref().map(|e| e.isp_s))?,
         )?;
-        let min_throttle = check(
+        let min_throttle = check::MIN_THROTTLE.check(
             &k("min_throttle"),
             self.min_throttle
                 .or(base.as_ref().map(|e| e.min_throttle))
                 .unwrap_or(1.0),
-            |v| v > 0.0 && v <= 1.0,
-            "in (0, 1]",
         )?;
         let exit_area = match (
             self.nozzle_exit_area_m2,
             self.thrust_at_reference_n,
             self.reference_pressure_pa,
         ) {
-            (Some(a), None, None) => check(&k("nozzle_exit_area_m2"), a, |v| v >= 0.0, ">= 0")?,
+            (Some(a), None, None) => check::NOZZLE_EXIT_AREA.check(&k("nozzle_exit_area_m2"), a)?,
             (None, Some(f), Some(p)) => {
-                let p = positive(&k("reference_pressure_pa"), p)?;
+                let p = check::REFERENCE_PRESSURE.check(&k("reference_pressure_pa"), p)?;
+                let f = check::THRUST_AT_REFERENCE.check(&k("thrust_at_reference_n"), f)?;
                 let f = check(
                     &k("thrust_at_reference_n"),
                     f,
@@ -287,9 +309,13 @@ impl EngineSpec {
                 ));
             }
         };
-        let optional_positive = |name: &str, value: Option<f64>, preset: Option<f64>| {
-            value.or(preset).map(|v| positive(&k(name), v)).transpose()
-        };
+        let optional =
+            |limit: &check::Limit, name: &str, value: Option<f64>, preset: Option<f64>| {
+                value
+                    .or(preset)
+                    .map(|v| limit.check(&k(name), v))
+                    .transpose()
+            };
         Ok(Engine {
             name: self
                 .name
@@ -305,12 +331,14 @@ impl EngineSpec {
                 .propellant
                 .clone()
                 .or(base.as_ref().and_then(|e| e.propellant.clone())),
-            mixture_ratio: optional_positive(
+            mixture_ratio: optional(
+                &check::MIXTURE_RATIO,
                 "mixture_ratio",
                 self.mixture_ratio,
                 base.as_ref().and_then(|e| e.mixture_ratio),
             )?,
-            dry_mass_kg: optional_positive(
+            dry_mass_kg: optional(
+                &check::ENGINE_DRY_MASS,
                 "dry_mass_kg",
                 self.dry_mass_kg,
                 base.as_ref().and_then(|e| e.dry_mass_kg),

@@ -2,7 +2,6 @@
 //! directory, staged and renamed into place together.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use anyhow::Context;
 use ascent::montecarlo::{
@@ -14,7 +13,6 @@ use ascent_cli::plot::{Figure, to_png, to_svg};
 use serde::Serialize;
 
 use super::statistics;
-use super::table::RunsTable;
 use crate::output::Staged;
 
 /// The shard a report covers.
@@ -184,13 +182,13 @@ pub const CSV_FILE: &str = "runs.csv";
 pub const REPORT_FILE: &str = "montecarlo.json";
 pub const SCENARIO_FILE: &str = "scenario.toml";
 
-/// Writes `runs.csv`, `montecarlo.json`, `scenario.toml` and the plots (SVG and PNG) into
-/// `dir`, each staged and all renamed into place once every one is complete.
+/// Adds `montecarlo.json`, `scenario.toml` and the plots (SVG and PNG) to `staged` (which
+/// holds `runs.csv`, written as the runs were flown or read) and renames every file into place
+/// once all are complete.
 pub fn write(
-    dir: &Path,
+    mut staged: Staged,
     scenario_toml: &str,
     report: &Report,
-    table: &RunsTable,
     figures: &[RunFigures],
 ) -> anyhow::Result<()> {
     let name = &report.scenario;
@@ -208,8 +206,6 @@ pub fn write(
             montecarlo_plots::success_rate(name, figures),
         ),
     ];
-    let mut staged = Staged::new(dir)?;
-    staged.add(CSV_FILE, |w| table.write(w))?;
     staged.add(REPORT_FILE, |w| {
         serde_json::to_writer_pretty(&mut *w, report)?;
         writeln!(w)?;

@@ -5,13 +5,14 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow};
 use ascent::Scenario;
-use ascent::montecarlo::Shard;
+use ascent::montecarlo::{RunFigures, Shard};
 use clap::Args;
 
 use super::files::{self, CSV_FILE, REPORT_FILE, Report, SCENARIO_FILE};
 use super::table::RunsTable;
 use super::{campaign, input};
 use crate::Failure;
+use crate::output::Staged;
 
 #[derive(Debug, Args)]
 pub struct MergeArgs {
@@ -23,23 +24,21 @@ pub struct MergeArgs {
     pub out: Option<PathBuf>,
 }
 
-/// One shard's output directory, read.
+/// One shard's output directory, read: its table's rows are not kept (only the figures the
+/// statistics need), and are read again, one shard at a time, to write the merged table.
 struct Part {
     dir: PathBuf,
     scenario_toml: String,
     seed: u64,
     population_runs: u64,
     shard: Shard,
-    table: RunsTable,
+    header: Vec<String>,
+    figures: Vec<RunFigures>,
 }
 
 fn read_part(dir: &Path) -> Result<Part, Failure> {
     let file = |name: &str| dir.join(name);
-    let read = |name: &str| {
-        std::fs::read_to_string(file(name))
-            .with_context(|| format!("cannot read `{}`", file(name).display()))
-            .map_err(input)
-    };
+    let read = |name: &str| crate::inputs::read_text(&file(name)).map_err(input);
     let report: serde_json::Value = serde_json::from_str(&read(REPORT_FILE)?)
         .with_context(|| format!("`{}` is not JSON", file(REPORT_FILE).display()))
         .map_err(input)?;
@@ -58,14 +57,28 @@ fn read_part(dir: &Path) -> Result<Part, Failure> {
             count: number("count", s)?,
         },
     };
+    let population_runs = number("population_runs", &report)?;
+    if population_runs > super::MAX_RUNS {
+        return Err(input(anyhow!(
+            "`{}`: a population of {population_runs} runs is more than the limit of {} \
+             (docs/limits.md)",
+            file(REPORT_FILE).display(),
+            super::MAX_RUNS
+        )));
+    }
     let table = RunsTable::read(&file(CSV_FILE)).map_err(input)?;
+    let figures = table
+        .figures()
+        .with_context(|| format!("`{}`", file(CSV_FILE).display()))
+        .map_err(input)?;
     Ok(Part {
         dir: dir.to_path_buf(),
         scenario_toml: read(SCENARIO_FILE)?,
         seed: number("seed", &report)?,
-        population_runs: number("population_runs", &report)?,
+        population_runs,
         shard,
-        table,
+        header: table.header,
+        figures,
     })
 }
 
@@ -94,7 +107,7 @@ fn check_shards(mut parts: Vec<Part>) -> Result<Vec<Part>, Failure> {
         if p.shard.count != first.shard.count {
             return Err(differs("numbers of shards"));
         }
-        if p.table.header != first.table.header {
+        if p.header != first.header {
             return Err(differs("table columns"));
         }
     }
@@ -119,13 +132,13 @@ fn check_shards(mut parts: Vec<Part>) -> Result<Vec<Part>, Failure> {
         )));
     }
     for p in &parts {
-        let want: Vec<u64> = p.shard.runs(p.population_runs).collect();
-        if p.table.run_numbers().map_err(input)? != want {
+        let want = p.shard.runs(p.population_runs);
+        if !p.figures.iter().map(|f| f.run).eq(want.clone()) {
             return Err(input(anyhow!(
                 "`{}`: the table does not hold the runs {}..{} of shard {}/{count}",
                 p.dir.join(CSV_FILE).display(),
-                want.first().copied().unwrap_or_default(),
-                want.last().map_or(0, |r| r + 1),
+                want.start,
+                want.end,
                 p.shard.index,
             )));
         }
@@ -135,6 +148,22 @@ fn check_shards(mut parts: Vec<Part>) -> Result<Vec<Part>, Failure> {
 
 /// Runs the command.
 pub fn run(args: &MergeArgs) -> Result<(), Failure> {
+    if let Some(out) = &args.out {
+        crate::inputs::check_out_dir("--out", out)?;
+        // Compared as the file system resolves them (`s1`, `./s1` and a link to it are one).
+        let target = crate::inputs::resolved(out);
+        if let Some(dir) = args
+            .dirs
+            .iter()
+            .find(|d| crate::inputs::resolved(d) == target)
+        {
+            return Err(input(anyhow!(
+                "--out: `{}` is the shard directory `{}`: a merge never writes over its inputs",
+                out.display(),
+                dir.display()
+            )));
+        }
+    }
     let parts = args
         .dirs
         .iter()
@@ -147,11 +176,7 @@ pub fn run(args: &MergeArgs) -> Result<(), Failure> {
         Scenario::from_toml(&first.scenario_toml).map_err(|e| input(anyhow!("{source}: {e}")))?;
     let campaign = campaign(&scenario, &source, first.seed)?;
     let nominal = files::fly_nominal(&campaign)?;
-    let table = RunsTable {
-        header: first.table.header.clone(),
-        rows: parts.iter().flat_map(|p| p.table.rows.clone()).collect(),
-    };
-    let figures = table.figures().map_err(input)?;
+    let figures: Vec<RunFigures> = parts.iter().flat_map(|p| p.figures.clone()).collect();
     let report = Report::new(
         &scenario,
         &campaign,
@@ -161,7 +186,21 @@ pub fn run(args: &MergeArgs) -> Result<(), Failure> {
         nominal,
     )?;
     if let Some(dir) = &args.out {
-        files::write(dir, &first.scenario_toml, &report, &table, &figures)?;
+        let mut staged = Staged::new(dir)?;
+        staged.add(CSV_FILE, |w| {
+            let mut csv = csv::Writer::from_writer(w);
+            for (k, p) in parts.iter().enumerate() {
+                let path = p.dir.join(CSV_FILE);
+                let table = RunsTable::read(&path)?;
+                if table.header != first.header || table.rows.len() != p.figures.len() {
+                    anyhow::bail!("`{}` changed while it was merged", path.display());
+                }
+                table.write_to(&mut csv, k == 0)?;
+            }
+            csv.flush()?;
+            Ok(())
+        })?;
+        files::write(staged, &first.scenario_toml, &report, &figures)?;
     }
     print!("{}", report.text());
     println!("Merged {} shard(s).", parts.len());

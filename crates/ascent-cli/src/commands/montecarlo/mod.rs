@@ -6,6 +6,7 @@ mod files;
 mod merge;
 mod table;
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -19,6 +20,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::Failure;
 use crate::args::ScenarioArgs;
+use crate::output::Staged;
 
 pub use files::Report;
 
@@ -43,14 +45,30 @@ pub enum MonteCarloAction {
     Merge(merge::MergeArgs),
 }
 
+/// Most runs in one campaign's population: its statistics keep the figures of every run
+/// (about 140 bytes each, 1.4 GB at the limit) for their percentiles, and the runs' table rows
+/// are streamed to `runs.csv` as they are flown. Shards split the flying of a population
+/// between processes or machines, not beyond this.
+pub const MAX_RUNS: u64 = 10_000_000;
+
+/// Runs flown between two writes of their rows to `runs.csv`.
+const CHUNK_RUNS: u64 = 4096;
+
+/// Most worker threads: past the machine's cores more threads only cost start-up time.
+pub const MAX_THREADS: u64 = 256;
+
 /// A campaign: which scenario, how many runs, which seed, which part.
 #[derive(Debug, Args)]
+#[command(mut_arg("scenario", |a| a.help(
+    "Scenario file (TOML) with a [dispersions] table; default: the built-in seed-dispersed \
+     scenario (examples/seed-dispersed.toml)"
+)))]
 pub struct CampaignArgs {
     // Without a file: the built-in seed-dispersed scenario (`after_help` says so).
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Number of runs in the population.
-    #[arg(long, value_name = "N", required = true)]
+    /// Number of runs in the population (at most 10,000,000).
+    #[arg(long, value_name = "N", required = true, value_parser = clap::value_parser!(u64).range(1..=MAX_RUNS))]
     pub runs: Option<u64>,
     /// Seed of the population: the same seed gives the same runs.
     #[arg(long, value_name = "S", required = true)]
@@ -61,11 +79,11 @@ pub struct CampaignArgs {
     /// Write runs.csv, montecarlo.json, scenario.toml and the plots into this directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..))]
+    /// Worker threads, at most 256 (default: one per core).
+    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u64).range(1..=MAX_THREADS))]
     pub threads: Option<u64>,
     /// No progress bar.
-    #[arg(long)]
+    #[arg(long, short)]
     pub quiet: bool,
 }
 
@@ -98,6 +116,9 @@ fn input(e: impl Into<anyhow::Error>) -> Failure {
 }
 
 fn run_campaign(args: &CampaignArgs) -> Result<(), Failure> {
+    if let Some(dir) = &args.out {
+        crate::inputs::check_out_dir("--out", dir)?;
+    }
     let source = args.scenario.scenario.as_ref().map_or_else(
         || "built-in seed-dispersed scenario".to_string(),
         |p| p.display().to_string(),
@@ -127,20 +148,49 @@ fn run_campaign(args: &CampaignArgs) -> Result<(), Failure> {
     let range = shard.runs(runs);
     let progress = progress_bar(range.end - range.start, args.quiet);
     let started = Instant::now();
-    let records = pool.install(|| campaign.fly_runs(range.clone(), &|| progress.inc(1)));
+    // The runs are flown in chunks; each chunk's rows go to runs.csv at once and only the
+    // figures the statistics need are kept, so memory does not grow with the rows.
+    let mut figures: Vec<RunFigures> = Vec::new();
+    let mut fly = |w: Option<&mut dyn Write>| -> anyhow::Result<()> {
+        let mut csv = w.map(csv::Writer::from_writer);
+        let mut start = range.start;
+        while start < range.end {
+            let end = range.end.min(start.saturating_add(CHUNK_RUNS));
+            let records = pool.install(|| campaign.fly_runs(start..end, &|| progress.inc(1)));
+            if let Some(csv) = csv.as_mut() {
+                table::RunsTable::of(&campaign, &nominal.summary, &records)
+                    .write_to(csv, start == range.start)?;
+            }
+            figures.extend(records.iter().map(|r| r.figures()));
+            start = end;
+        }
+        if let Some(mut csv) = csv {
+            csv.flush()?;
+        }
+        Ok(())
+    };
+    let staged = match &args.out {
+        Some(dir) => {
+            let mut staged = Staged::new(dir)?;
+            staged.add(files::CSV_FILE, |w| fly(Some(w)))?;
+            Some(staged)
+        }
+        None => {
+            fly(None)?;
+            None
+        }
+    };
     progress.finish_and_clear();
     let elapsed = started.elapsed();
 
-    let table = table::RunsTable::of(&campaign, &nominal.summary, &records);
-    let figures: Vec<RunFigures> = records.iter().map(|r| r.figures()).collect();
     let report = Report::new(&scenario, &campaign, runs, shard, &figures, nominal)?;
-    if let Some(dir) = &args.out {
-        files::write(dir, &scenario.to_toml(), &report, &table, &figures)?;
+    if let Some(staged) = staged {
+        files::write(staged, &scenario.to_toml(), &report, &figures)?;
     }
     print!("{}", report.text());
     println!(
         "Flew {} runs in {:.2} s on {} thread(s).",
-        records.len(),
+        figures.len(),
         elapsed.as_secs_f64(),
         pool.current_num_threads()
     );

@@ -92,20 +92,22 @@ impl RunsTable {
         RunsTable { header, rows }
     }
 
-    pub fn write(&self, w: &mut dyn Write) -> anyhow::Result<()> {
-        let mut csv = csv::Writer::from_writer(w);
-        csv.write_record(&self.header)?;
+    /// Writes the rows, after the header when `header`: a table written in parts (as its runs
+    /// are flown, or shard by shard) has the header once.
+    pub fn write_to<W: Write>(&self, csv: &mut csv::Writer<W>, header: bool) -> anyhow::Result<()> {
+        if header {
+            csv.write_record(&self.header)?;
+        }
         for row in &self.rows {
             csv.write_record(row)?;
         }
-        csv.flush()?;
         Ok(())
     }
 
-    /// Reads a table written by [`RunsTable::write`].
+    /// Reads a table written by [`RunsTable::write_to`].
     pub fn read(path: &Path) -> anyhow::Result<RunsTable> {
-        let mut csv = csv::Reader::from_path(path)
-            .with_context(|| format!("cannot read `{}`", path.display()))?;
+        let text = crate::inputs::read_text(path)?;
+        let mut csv = csv::Reader::from_reader(text.as_bytes());
         let header = csv
             .headers()
             .with_context(|| format!("`{}`", path.display()))?

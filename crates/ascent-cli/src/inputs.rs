@@ -1,0 +1,123 @@
+//! Files the commands read and paths they write to, checked before anything is flown.
+//!
+//! Every file is read through a bounded reader: at most [`MAX_INPUT_FILE_BYTES`], whatever
+//! the file claims to be (`/dev/zero` has a size of 0 and no end).
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, anyhow, bail};
+
+use crate::Failure;
+
+/// The largest file any command reads (a scenario, a steering table, an atmosphere table, a
+/// shard's `runs.csv`): 64 MiB. The largest shipped input is a few kB; a `runs.csv` holds about
+/// 1.5 kB a run, so a 64 MiB shard is some 40,000 runs (merge more shards for more).
+pub const MAX_INPUT_FILE_BYTES: u64 = 64 << 20;
+
+/// The text of a file, read through a reader that stops after [`MAX_INPUT_FILE_BYTES`].
+pub fn read_text(path: &Path) -> anyhow::Result<String> {
+    let file =
+        std::fs::File::open(path).with_context(|| format!("cannot read `{}`", path.display()))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .with_context(|| format!("cannot read `{}`", path.display()))?;
+    if bytes.len() as u64 > MAX_INPUT_FILE_BYTES {
+        bail!(
+            "`{}` is larger than {} MiB, the limit on an input file (docs/limits.md)",
+            path.display(),
+            MAX_INPUT_FILE_BYTES >> 20
+        );
+    }
+    String::from_utf8(bytes).map_err(|_| anyhow!("`{}` is not UTF-8 text", path.display()))
+}
+
+/// An output directory (`--out DIR`): refused when it exists and is not a directory.
+pub fn check_out_dir(flag: &str, dir: &Path) -> Result<(), Failure> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(Failure::Input(anyhow!(
+            "{flag}: `{}` exists and is not a directory",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
+/// An output file: refused when it is an existing directory.
+pub fn check_out_file(flag: &str, path: &Path) -> Result<(), Failure> {
+    if path.is_dir() {
+        return Err(Failure::Input(anyhow!(
+            "{flag}: `{}` is a directory, not a file",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
+/// A figure file: `.png` or `.svg` (the formats the figures are drawn in), not a directory.
+pub fn check_figure_path(flag: &str, path: &Path) -> Result<(), Failure> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("svg") => {
+            check_out_file(flag, path)
+        }
+        _ => Err(Failure::Input(anyhow!(
+            "{flag}: `{}`: a figure is written as .png or .svg, by the file's extension",
+            path.display()
+        ))),
+    }
+}
+
+/// The path as the file system resolves it, also for a path that does not exist yet (its
+/// nearest existing ancestor resolved, the rest appended).
+pub fn resolved(path: &Path) -> PathBuf {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut existing = absolute.as_path();
+    let mut rest = Vec::new();
+    loop {
+        if let Ok(canonical) = existing.canonicalize() {
+            let mut out = canonical;
+            out.extend(rest.iter().rev());
+            return out;
+        }
+        match (existing.parent(), existing.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_os_string());
+                existing = parent;
+            }
+            _ => return absolute,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_past_the_limit_is_refused_after_the_limit_is_read() {
+        // /dev/zero has no end and reports a size of 0: only the bounded reader stops it.
+        let zero = Path::new("/dev/zero");
+        if zero.exists() {
+            let err = read_text(zero).unwrap_err().to_string();
+            assert!(err.contains("64 MiB"), "{err}");
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.toml");
+        std::fs::write(&path, "x = 1\n").unwrap();
+        assert_eq!(read_text(&path).unwrap(), "x = 1\n");
+    }
+
+    #[test]
+    fn a_path_not_yet_there_resolves_through_its_existing_parent() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("s1")).unwrap();
+        let via_dot = dir.path().join("s1/./../s1");
+        assert_eq!(resolved(&via_dot), resolved(&dir.path().join("s1")));
+        let new = dir.path().join("s1/new/deeper");
+        assert_eq!(
+            resolved(&new),
+            dir.path().canonicalize().unwrap().join("s1/new/deeper")
+        );
+    }
+}
