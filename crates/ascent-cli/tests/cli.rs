@@ -860,7 +860,7 @@ fn every_command_line_number_is_bounded() {
                 "--out",
                 o,
             ],
-            &["--runs", "10000000"],
+            &["--runs", "1..=1000000"],
         ),
         (
             &[
@@ -872,7 +872,7 @@ fn every_command_line_number_is_bounded() {
                 "--out",
                 o,
             ],
-            &["--runs", "10000000"],
+            &["--runs", "1..=1000000"],
         ),
         (
             &[

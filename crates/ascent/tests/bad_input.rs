@@ -184,3 +184,12 @@ fn every_limited_key_that_the_seed_writes_is_refused_past_either_end() {
     // pitch, altitudes, masses, thrusts, Isp, step, coast, tolerances, g₀ …
     assert!(tried >= 14, "{tried}");
 }
+
+#[test]
+fn the_notes_list_every_range_of_the_table() {
+    let notes = include_str!("../../../docs/notes/input.md");
+    for limit in LIMITS {
+        let row = format!("| `{}` | {} |", limit.key, limit.range);
+        assert!(notes.contains(&row), "docs/notes/input.md lacks {row}");
+    }
+}

@@ -175,8 +175,8 @@ const MAX_EVALUATIONS: usize = 3000;
 const COAST_GUESS_S: f64 = 100.0;
 
 /// Most control intervals per stage: the finite-difference Jacobian flies the trajectory once
-/// per unknown, so the cost grows as the square of the intervals (the default 20 take a few
-/// seconds on the seed; 100 take about 25 times as long).
+/// per unknown, so the cost grows faster than the intervals (on the seed, in 4 segments: 20
+/// intervals solve in 1.1 s, 40 in 3.3 s, 100 in 45 s).
 pub const MAX_CONTROL_INTERVALS: usize = 100;
 
 /// Most shooting segments per stage.

@@ -45,11 +45,13 @@ pub enum MonteCarloAction {
     Merge(merge::MergeArgs),
 }
 
-/// Most runs in one campaign's population: its statistics keep the figures of every run
-/// (about 140 bytes each, 1.4 GB at the limit) for their percentiles, and the runs' table rows
-/// are streamed to `runs.csv` as they are flown. Shards split the flying of a population
-/// between processes or machines, not beyond this.
-pub const MAX_RUNS: u64 = 10_000_000;
+/// Most runs in one campaign's population (also in a merge of its shards). The statistics keep
+/// every run's figures for their percentiles and the plots draw every run, so memory grows
+/// with the runs: about 0.55 kB a run without `--out` and 1 kB with it (measured between 2,000
+/// and 30,000 runs of the seed-dispersed campaign), 0.55 GB and 1 GB at the limit. The runs' table rows are not kept: they are streamed
+/// to `runs.csv` as the runs are flown. Shards split the flying of a population between
+/// processes or machines, up to this.
+pub const MAX_RUNS: u64 = 1_000_000;
 
 /// Runs flown between two writes of their rows to `runs.csv`.
 const CHUNK_RUNS: u64 = 4096;
@@ -67,7 +69,7 @@ pub struct CampaignArgs {
     // Without a file: the built-in seed-dispersed scenario (`after_help` says so).
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Number of runs in the population (at most 10,000,000).
+    /// Number of runs in the population (at most 1,000,000).
     #[arg(long, value_name = "N", required = true, value_parser = clap::value_parser!(u64).range(1..=MAX_RUNS))]
     pub runs: Option<u64>,
     /// Seed of the population: the same seed gives the same runs.
