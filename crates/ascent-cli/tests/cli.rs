@@ -636,13 +636,16 @@ fn seed_with(dir: &Path, name: &str, edits: &[(&str, &str)]) -> String {
     path.to_str().unwrap().to_string()
 }
 
+/// Edits of the seed, and what the message must name.
+type RangeCase<'a> = (&'a [(&'a str, &'a str)], &'a [&'a str]);
+
 #[test]
 fn every_scenario_number_is_checked_finite_and_in_range_after_unit_conversion() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     let out_s = out.to_str().unwrap();
     // (edits of the seed, what the message must name)
-    let cases: &[(&[(&str, &str)], &[&str])] = &[
+    let cases: &[RangeCase] = &[
         // W6: NaN is refused also for a key the flight does not use (drag = false).
         (
             &[("reference_area_m2 = 20.0", "reference_area_m2 = nan")],

@@ -193,3 +193,31 @@ fn the_notes_list_every_range_of_the_table() {
         assert!(notes.contains(&row), "docs/notes/input.md lacks {row}");
     }
 }
+
+#[test]
+fn a_scenario_has_at_most_a_hundred_stages() {
+    // The seed's stage 2 repeated: 100 stages validate (each stage's mass is that of the
+    // seed's stage 2 plus everything above), 101 are refused before anything is built.
+    let start = SEED_SCENARIO_TOML
+        .find("[[stage]]\nname = \"stage 2\"")
+        .unwrap();
+    let end = SEED_SCENARIO_TOML.find("[integrator]").unwrap();
+    let stage_2 = &SEED_SCENARIO_TOML[start..end];
+    let with = |n: usize| {
+        let text = format!(
+            "{}{}{}",
+            &SEED_SCENARIO_TOML[..start],
+            stage_2.repeat(n - 1),
+            &SEED_SCENARIO_TOML[end..]
+        );
+        Scenario::from_toml(&text).unwrap().to_mission()
+    };
+    assert_eq!(ascent::scenario::MAX_STAGES, 100);
+    let err = with(101).unwrap_err();
+    assert_eq!(key_of(err.clone()), "stage");
+    assert!(err.to_string().contains("101 stages"), "{err}");
+    // 100 stages pass the count (and are refused for their masses: stage 2's 42,982 kg as
+    // `initial_mass_kg` leaves no dry mass under another copy).
+    let err = with(100).unwrap_err().to_string();
+    assert!(!err.contains("stages, more than"), "{err}");
+}

@@ -85,6 +85,15 @@ pub fn run(args: &OptimizeArgs) -> Result<(), Failure> {
     if let Some(dir) = &args.out {
         crate::inputs::check_out_dir("--out", dir)?;
     }
+    if let Some(rise) = args.vertical_rise_s
+        && !(rise.is_finite() && (0.0..=1e6).contains(&rise))
+    {
+        return Err(Failure::Input(anyhow!(
+            "--vertical-rise-s: must be a finite number in [0, 1e6] s (and less than stage 1's \
+             burn), got {}",
+            ascent::scenario::number_text(rise)
+        )));
+    }
     let picked = ScenarioArgs {
         scenario: args.scenario.clone(),
         pitch_deg: None,

@@ -62,7 +62,7 @@ fn parse_values(text: &str) -> Result<Values, String> {
             }
             // The grid A + i·STEP up to B, with B kept despite rounding (3.5:6.0:0.01 has 251).
             let count = ((b - a) / step * (1.0 + 1e-12) + 1e-9).floor() + 1.0;
-            if !(count <= MAX_CASES as f64) {
+            if !count.is_finite() || count > MAX_CASES as f64 {
                 return Err(format!(
                     "{} values; at most {MAX_CASES}",
                     ascent::scenario::number_text(count)

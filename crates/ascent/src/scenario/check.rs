@@ -302,6 +302,10 @@ limits! {
 /// `trajectory.csv`, so this is at most about 500 MB and 300 MB.
 pub const MAX_OUTPUT_ROWS: f64 = 1e6;
 
+/// Most `[[stage]]` tables: what a flight, its guidance and the optimiser allocate grows with
+/// the stages (the optimiser's Jacobian as their square).
+pub const MAX_STAGES: usize = 100;
+
 /// Checks a value: finite, then the given condition (for ranges that depend on other values).
 pub(super) fn check(
     key: &str,

@@ -18,7 +18,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::Scenario;
-use super::check::{ScenarioError, check, invalid};
+use super::check::{ScenarioError, check, invalid, number_text};
 use crate::mission::Mission;
 use crate::montecarlo::{DispersedInput, Dispersion, Dispersions, StageQuantity};
 
@@ -236,8 +236,11 @@ fn check_bounds(key: &str, input: &DispersedInput, mission: &Mission) -> Result<
             return Err(invalid(
                 key,
                 format!(
-                    "the offset {offset} takes the value to {} {}, which {}",
-                    e.value, e.unit, e.reason
+                    "the offset {} takes the value to {} {}, which {}",
+                    number_text(offset),
+                    number_text(e.value),
+                    e.unit,
+                    e.reason
                 ),
             ));
         }

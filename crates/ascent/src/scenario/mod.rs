@@ -22,7 +22,7 @@ mod sized;
 mod vehicle;
 
 pub use atmosphere::{AtmosphereTableSpec, ExponentialSpec, TABLE_CSV_COLUMNS};
-pub use check::{LIMITS, Limit, MAX_OUTPUT_ROWS, Range, ScenarioError, number_text};
+pub use check::{LIMITS, Limit, MAX_OUTPUT_ROWS, MAX_STAGES, Range, ScenarioError, number_text};
 pub use dispersions::{
     AtmosphereDispersionsSpec, DispersionSpec, DispersionsSpec, EngineDispersionsSpec,
     EngineOutSpec, GuidanceDispersionsSpec, StageDispersionsSpec,
@@ -114,6 +114,16 @@ impl Scenario {
 
     /// Validates the scenario into a mission in SI units.
     pub fn to_mission(&self) -> Result<Mission, ScenarioError> {
+        if self.stages.len() > check::MAX_STAGES {
+            return Err(invalid(
+                "stage",
+                format!(
+                    "{} stages, more than the limit of {} (docs/limits.md)",
+                    self.stages.len(),
+                    check::MAX_STAGES
+                ),
+            ));
+        }
         let body = self.body.to_body()?;
         let atmosphere = match &self.atmosphere {
             Some(spec) => spec.to_model()?,
