@@ -33,18 +33,21 @@ pub fn read_text(path: &Path) -> anyhow::Result<String> {
     String::from_utf8(bytes).map_err(|_| anyhow!("`{}` is not UTF-8 text", path.display()))
 }
 
-/// An output directory (`--out DIR`): refused when it exists and is not a directory.
+/// An output directory (`--out DIR`): refused when it, or the nearest of its ancestors that
+/// exists, is not a directory (it could not be created).
 pub fn check_out_dir(flag: &str, dir: &Path) -> Result<(), Failure> {
-    if dir.exists() && !dir.is_dir() {
+    if let Some(existing) = dir.ancestors().find(|p| p.exists())
+        && !existing.is_dir()
+    {
         return Err(Failure::Input(anyhow!(
             "{flag}: `{}` exists and is not a directory",
-            dir.display()
+            existing.display()
         )));
     }
     Ok(())
 }
 
-/// An output file: refused when it is an existing directory.
+/// An output file: refused when it is an existing directory, or its folder cannot be one.
 pub fn check_out_file(flag: &str, path: &Path) -> Result<(), Failure> {
     if path.is_dir() {
         return Err(Failure::Input(anyhow!(
@@ -52,7 +55,10 @@ pub fn check_out_file(flag: &str, path: &Path) -> Result<(), Failure> {
             path.display()
         )));
     }
-    Ok(())
+    match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => check_out_dir(flag, parent),
+        _ => Ok(()),
+    }
 }
 
 /// A figure file: `.png` or `.svg` (the formats the figures are drawn in), not a directory.

@@ -989,8 +989,12 @@ fn an_output_path_of_the_wrong_kind_is_bad_input() {
     std::fs::write(&file, "keep").unwrap();
     let f = file.to_str().unwrap();
     let d = dir.path().to_str().unwrap();
+    let under_file = file.join("sub");
+    let u = under_file.to_str().unwrap();
     for args in [
         vec!["run", "--out", f],
+        vec!["run", "--out", u],
+        vec!["sweep", "--pitch-deg", "4", "--out", u],
         vec!["optimize", "--out", f],
         vec!["montecarlo", "--runs", "2", "--seed", "1", "--out", f],
         vec!["sweep", "--pitch-deg", "4", "--out", d],
