@@ -150,39 +150,64 @@ fn a_value_is_refused_whether_or_not_the_flight_uses_it() {
     }
 }
 
+/// The shipped examples, whose keys between them write most of the table's.
+const EXAMPLES: [&str; 9] = [
+    SEED_SCENARIO_TOML,
+    include_str!("../../../examples/seed-peg.toml"),
+    include_str!("../../../examples/seed-g-limit.toml"),
+    include_str!("../../../examples/seed-linear-tangent.toml"),
+    include_str!("../../../examples/seed-drag.toml"),
+    include_str!("../../../examples/methalox.toml"),
+    include_str!("../../../examples/jezero-25deg.toml"),
+    include_str!("../../../examples/nesc-atmos-01.toml"),
+    NESC_09,
+];
+
 #[test]
-fn every_limited_key_that_the_seed_writes_is_refused_past_either_end() {
-    // Each key the seed's file writes as `name = value` is set to just past each end of its
+fn every_limited_key_the_examples_write_is_refused_past_either_end() {
+    // Each key an example writes as `name = number` is set to just past each end of its
     // range: the error names that key.
-    let mut tried = 0;
-    for limit in LIMITS {
-        let name = limit.key.rsplit('.').next().unwrap();
-        let name = name.split(' ').next().unwrap();
-        let Some(line) = SEED_SCENARIO_TOML
-            .lines()
-            .find(|l| l.starts_with(&format!("{name} = ")))
-        else {
-            continue;
-        };
-        let value = line.split_once('=').unwrap().1.split('#').next().unwrap();
-        let r = limit.range;
-        for past in [
-            r.low - r.low.abs().max(1.0) * 1e-6,
-            r.high + r.high.abs().max(1.0) * 1e-6,
-        ] {
-            let edited = line.replacen(value.trim(), &format!("{past:e}"), 1);
-            let text = SEED_SCENARIO_TOML.replacen(line, &edited, 1);
-            let Ok(scenario) = Scenario::from_toml(&text) else {
-                continue; // an integer key set to a float: a parse error, also refused
+    let mut tried = std::collections::BTreeSet::new();
+    for example in EXAMPLES {
+        for limit in LIMITS {
+            let name = limit.key.rsplit('.').next().unwrap();
+            let name = name.split(' ').next().unwrap();
+            // The key's line in the key's own table (`altitude_m` is in `[launch]` and in
+            // `[initial_state]`, with different ranges).
+            let section = limit.key.split(['.', '[']).next().unwrap();
+            let mut table = "";
+            let Some(line) = example.lines().find(|l| {
+                if l.starts_with('[') {
+                    table = l.trim_matches(|c| c == '[' || c == ']');
+                }
+                table.split('.').next() == Some(section) && l.starts_with(&format!("{name} = "))
+            }) else {
+                continue;
             };
-            let err = scenario.to_mission().unwrap_err();
-            let key = key_of(err);
-            assert!(key.ends_with(name), "{}: {past:e} named `{key}`", limit.key);
+            let value = line.split_once('=').unwrap().1.split('#').next().unwrap();
+            if value.trim().parse::<f64>().is_err() {
+                continue; // an array or a string
+            }
+            let r = limit.range;
+            for past in [
+                r.low - r.low.abs().max(1.0) * 1e-6,
+                r.high + r.high.abs().max(1.0) * 1e-6,
+            ] {
+                let edited = line.replacen(value.trim(), &format!("{past:e}"), 1);
+                let text = example.replacen(line, &edited, 1);
+                let Ok(scenario) = Scenario::from_toml(&text) else {
+                    continue; // an integer key set to a float: a parse error, also refused
+                };
+                let err = scenario.to_mission().unwrap_err();
+                let key = key_of(err);
+                assert!(key.ends_with(name), "{}: {past:e} named `{key}`", limit.key);
+            }
+            tried.insert(limit.key);
         }
-        tried += 1;
     }
-    // pitch, altitudes, masses, thrusts, Isp, step, coast, tolerances, g₀ …
-    assert!(tried >= 14, "{tried}");
+    // Masses, thrusts, Isp, pitch, PEG's cycle and freeze, the throttle limits, the initial
+    // state's place, tolerances, the output grid, the end conditions, g₀ …
+    assert!(tried.len() >= 25, "{} keys: {tried:?}", tried.len());
 }
 
 #[test]
