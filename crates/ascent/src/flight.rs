@@ -17,6 +17,9 @@ pub enum Outcome {
     /// The run reached one of its end conditions (a time or an altitude) first; an unpowered
     /// vehicle that has not hit the ground ends so.
     EndCondition,
+    /// The guidance law could not steer on (PEG found no converged solution, or a law has no
+    /// steering to the target from where the vehicle is); the message says why.
+    GuidanceFailed,
 }
 
 impl Outcome {
@@ -26,6 +29,7 @@ impl Outcome {
             Outcome::PropellantExhausted => "propellant_exhausted",
             Outcome::Impact => "impact",
             Outcome::EndCondition => "end_condition",
+            Outcome::GuidanceFailed => "guidance_failed",
         }
     }
 }
@@ -50,6 +54,9 @@ pub enum EventKind {
     Ignition,
     /// One engine of the burning stage shut down (a failure case).
     EngineOut,
+    /// A note of the guidance law: it did not converge and holds its last steering, it
+    /// converged again, the target is out of reach, it failed.
+    Guidance,
     Impact,
     /// End of the run.
     End,
@@ -67,6 +74,7 @@ impl EventKind {
             EventKind::Separation => "separation",
             EventKind::Ignition => "ignition",
             EventKind::EngineOut => "engine_out",
+            EventKind::Guidance => "guidance",
             EventKind::Impact => "impact",
             EventKind::End => "end",
         }

@@ -14,7 +14,7 @@ use crate::body::Body;
 use crate::dynamics::{Drag, EquationsOfMotion, PoweredFlight, STATE_DIM, State};
 use crate::flight::{DeltaVBudget, EventKind, Flight, FlightError, Outcome};
 use crate::guidance::{
-    FlightContext, Guidance, GuidanceLaw, LimiterEnvironment, Phase, ThrottleLimited,
+    FlightContext, Guidance, GuidanceLaw, Handover, LimiterEnvironment, Phase, ThrottleLimited,
     ThrottleLimits, ThrottleMode, Transition,
 };
 use crate::launch::{InitialCondition, LaunchFrame, LaunchSite};
@@ -111,6 +111,8 @@ enum SegmentEnd {
     Elapsed,
     /// One of the mission's end conditions was reached.
     Stopped,
+    /// The guidance law could not steer on.
+    GuidanceFailed,
 }
 
 /// Which watched event (or time) ended an integration.
@@ -151,6 +153,8 @@ struct Flyer<'a> {
     y: [f64; STATE_DIM],
     /// Why an end condition stopped the run, once one has.
     stopped: Option<String>,
+    /// What the last stage's law handed over at its burnout, for the next stage's.
+    handover: Option<Handover>,
 }
 
 /// The discontinuity altitudes of the atmosphere, when the air is in the equations of motion,
@@ -412,6 +416,9 @@ impl<'a> Flyer<'a> {
             ignition_time_s: self.t,
         };
         let mut law = m.stage_guidance(k);
+        if let Some(handover) = self.handover.take() {
+            law.take_over(handover);
+        }
         let engine_out_label = |ctx: &FlightContext| {
             let all = m.vehicle.stages[k].engine_count;
             let left = ctx.stage().engine_count;
@@ -433,8 +440,15 @@ impl<'a> Flyer<'a> {
         let mut logged_throttle = law.throttle_mode().map(|_| ThrottleMode::Demand);
         loop {
             let phase = law.phase();
-            if transition == Transition::Cutoff {
-                return Ok(SegmentEnd::Cutoff);
+            for note in law.take_notes() {
+                let at = self.obs.sample(self.t, k + 1, phase, &self.state(), None);
+                let label = format!("stage {}: {note}", k + 1);
+                self.log.event(EventKind::Guidance, label, at);
+            }
+            match transition {
+                Transition::Cutoff => return Ok(SegmentEnd::Cutoff),
+                Transition::Fail => return Ok(SegmentEnd::GuidanceFailed),
+                Transition::Continue => {}
             }
             let (stop, end, engine_out_event) = {
                 let law_ref: &dyn Guidance = law.as_ref();
@@ -517,6 +531,7 @@ impl<'a> Flyer<'a> {
                         format!("stage {} burnout", k + 1)
                     };
                     self.log.event(EventKind::Burnout, label, end);
+                    self.handover = law.handover(&self.state(), &ctx);
                     return Ok(SegmentEnd::Burnout);
                 }
                 SegmentStop::Impact => {
@@ -667,6 +682,7 @@ impl Mission {
             t: 0.0,
             y: self.initial_state(&frame).to_vector(),
             stopped: None,
+            handover: None,
         };
         let n_stages = self.vehicle.stages.len();
         let (first_stage, first_phase) = match self.guidance.first() {
@@ -721,7 +737,12 @@ impl Mission {
             }
             last_stage = k + 1;
             end = flyer.powered_stage(k)?;
-            if k == 0 && !matches!(end, SegmentEnd::Impact | SegmentEnd::Stopped) {
+            if k == 0
+                && !matches!(
+                    end,
+                    SegmentEnd::Impact | SegmentEnd::Stopped | SegmentEnd::GuidanceFailed
+                )
+            {
                 meco = flyer.log.samples.last().cloned();
             }
             if end != SegmentEnd::Burnout {
@@ -734,7 +755,11 @@ impl Mission {
         let orbit = Orbit::from_state(self.body.gm_m3_s2, &cutoff_state.r, &cutoff_state.v);
         let periapsis_altitude_m = orbit.periapsis_radius_m - self.body.equatorial_radius_m;
         let t = flyer.t;
-        let powered = n_stages > 0 && !matches!(end, SegmentEnd::Impact | SegmentEnd::Stopped);
+        let powered = n_stages > 0
+            && !matches!(
+                end,
+                SegmentEnd::Impact | SegmentEnd::Stopped | SegmentEnd::GuidanceFailed
+            );
         let seco = powered.then(|| {
             flyer
                 .obs
@@ -796,6 +821,20 @@ impl Mission {
                         sample.altitude_m / 1e3,
                         sample.velocity_ned_m_s.norm()
                     ),
+                )
+            }
+            SegmentEnd::GuidanceFailed => {
+                // The law's last note says why.
+                let why = flyer
+                    .log
+                    .events
+                    .iter()
+                    .rev()
+                    .find(|e| e.kind == EventKind::Guidance)
+                    .map_or("no steering", |e| e.label.as_str());
+                (
+                    Outcome::GuidanceFailed,
+                    format!("guidance failed at t = {t:.3} s during {why}"),
                 )
             }
             SegmentEnd::Impact => {

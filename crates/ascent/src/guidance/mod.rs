@@ -53,6 +53,19 @@ pub enum Transition {
     Continue,
     /// Cut the engines off: powered flight ends.
     Cutoff,
+    /// The law cannot steer on (its last note says why): the flight ends as
+    /// `guidance_failed`.
+    Fail,
+}
+
+/// What a law hands the next stage's law at staging: PEG's last converged solution, so that
+/// the next stage starts from it instead of cold (UPFG's state persistence).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Handover {
+    /// The last converged solution.
+    pub solution: peg::PegSolution,
+    /// Thrust Δv flown since its epoch (m/s).
+    pub flown_since_m_s: f64,
 }
 
 /// The flight phases a trajectory is labelled with.
@@ -146,6 +159,25 @@ pub trait Guidance: Send {
     fn throttle_mode(&self) -> Option<ThrottleMode> {
         None
     }
+
+    /// What the law has to say in the flight's event log since the last call (its guidance
+    /// did not converge, converged again, finds the target out of reach, fails); the flight
+    /// logs each with the stage and the time.
+    fn take_notes(&mut self) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// At the stage's burnout: what the next stage's law may start from.
+    fn handover(&self, _state: &State, _ctx: &FlightContext) -> Option<Handover> {
+        None
+    }
+
+    /// Before the stage's first `start`: the previous stage's [`Guidance::handover`].
+    fn take_over(&mut self, _handover: Handover) {}
+
+    /// Told once, before the flight, that the throttle holds the thrust acceleration at or
+    /// below `max_m_s2` (a g-load limit): a law that plans its burns plans them so.
+    fn plan_within_acceleration(&mut self, _max_m_s2: f64) {}
 }
 
 /// A guidance law as the scenario chooses it, with its parameters (SI).

@@ -168,6 +168,7 @@ enum Stage2Mode {
 pub struct SeedExplicit {
     terminal_freeze_s: f64,
     mode: Stage2Mode,
+    notes: Vec<String>,
 }
 
 impl SeedExplicit {
@@ -175,6 +176,7 @@ impl SeedExplicit {
         SeedExplicit {
             terminal_freeze_s,
             mode: Stage2Mode::Explicit,
+            notes: Vec::new(),
         }
     }
 
@@ -235,11 +237,25 @@ impl Guidance for SeedExplicit {
         }
     }
 
-    fn start(&mut self, _t: f64, state: &State, ctx: &FlightContext) -> Transition {
+    fn start(&mut self, t: f64, state: &State, ctx: &FlightContext) -> Transition {
         if ctx.energy_past_target_j_kg(state) >= 0.0 {
             return Transition::Cutoff;
         }
         let time_to_go = self.terms(state, ctx).time_to_go_s;
+        if t == ctx.ignition_time_s && time_to_go <= 0.0 {
+            // Dt = p (τ − t) with p = 1 − e^(−Du/v_e) is not positive when the horizontal
+            // speed is already past the target's: the law would thrust backwards, and cutting
+            // off at once would burn nothing. It has no steering to this target from here.
+            let r_hat = state.r.normalize();
+            let u = (state.v - state.v.dot(&r_hat) * r_hat).norm();
+            self.notes.push(format!(
+                "seed_explicit has no steering to the target from here: the horizontal speed \
+                 at ignition, {u:.1} m/s, is already above the target's {:.1} m/s (time-to-go \
+                 {time_to_go:.1} s)",
+                ctx.target.speed_m_s(ctx.body)
+            ));
+            return Transition::Fail;
+        }
         if self.mode == Stage2Mode::Explicit && time_to_go < self.terminal_freeze_s {
             self.mode = Stage2Mode::Terminal;
         }
@@ -291,5 +307,9 @@ impl Guidance for SeedExplicit {
             }
             _ => Transition::Cutoff,
         }
+    }
+
+    fn take_notes(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.notes)
     }
 }

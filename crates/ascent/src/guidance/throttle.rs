@@ -32,7 +32,7 @@
 
 use ode::Direction;
 
-use super::{FlightContext, Guidance, Phase, Steering, Transition};
+use super::{FlightContext, Guidance, Handover, Phase, Steering, Transition};
 use crate::atmosphere::{Atmosphere, AtmosphereModel};
 use crate::dynamics::{Drag, State};
 use crate::vehicle::Aerodynamics;
@@ -121,6 +121,10 @@ impl ThrottleLimited {
         limits: ThrottleLimits,
         env: LimiterEnvironment,
     ) -> ThrottleLimited {
+        let mut law = law;
+        if let Some(n) = limits.max_g_load {
+            law.plan_within_acceleration(n * env.standard_gravity_m_s2);
+        }
         ThrottleLimited {
             law,
             limits,
@@ -349,6 +353,22 @@ impl Guidance for ThrottleLimited {
 
     fn throttle_mode(&self) -> Option<ThrottleMode> {
         Some(self.mode)
+    }
+
+    fn take_notes(&mut self) -> Vec<String> {
+        self.law.take_notes()
+    }
+
+    fn handover(&self, state: &State, ctx: &FlightContext) -> Option<Handover> {
+        self.law.handover(state, ctx)
+    }
+
+    fn take_over(&mut self, handover: Handover) {
+        self.law.take_over(handover);
+    }
+
+    fn plan_within_acceleration(&mut self, max_m_s2: f64) {
+        self.law.plan_within_acceleration(max_m_s2);
     }
 
     fn start(&mut self, t: f64, state: &State, ctx: &FlightContext) -> Transition {

@@ -34,7 +34,7 @@ pub const SEED_DISPERSED_SCENARIO_TOML: &str =
 /// How one run of a campaign ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RunOutcome {
-    /// The flight's own outcome: orbit, propellant exhausted or impact.
+    /// The flight's own outcome: orbit, propellant exhausted, impact or guidance failed.
     Flight(Outcome),
     /// The integrator reached its step limit (`integrator.max_steps`).
     StepLimit,
@@ -46,10 +46,11 @@ pub enum RunOutcome {
 
 impl RunOutcome {
     /// Every outcome, in the order reports list them.
-    pub const ALL: [RunOutcome; 6] = [
+    pub const ALL: [RunOutcome; 7] = [
         RunOutcome::Flight(Outcome::Orbit),
         RunOutcome::Flight(Outcome::PropellantExhausted),
         RunOutcome::Flight(Outcome::Impact),
+        RunOutcome::Flight(Outcome::GuidanceFailed),
         RunOutcome::StepLimit,
         RunOutcome::IntegrationError,
         RunOutcome::InvalidInputs,

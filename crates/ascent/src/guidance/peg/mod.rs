@@ -17,7 +17,21 @@
 //!   mass. Between cycles the steering is that fixed function of time, so the dynamics are smooth
 //!   and the flight does not depend on where the integrator's steps fall.
 //! - **Terminal freeze**: once the time-to-go is below `terminal_freeze_s`, the steering of the
-//!   last cycle is held (re-solving on a vanishing time-to-go is ill-conditioned).
+//!   last cycle is held (re-solving on a vanishing time-to-go is ill-conditioned). The
+//!   time-to-go is the guidance's own: under a g-load limit the plan's burns are flown at the
+//!   throttled acceleration ([`plan`]), so the freeze lasts what it says whatever the throttle.
+//! - **Only converged solutions are flown.** A cycle whose Newton iteration does not meet its
+//!   tolerances keeps the last converged steering (before any, from the pad: the lift-off
+//!   program, retried every cycle) and says so in the flight's event log; it never freezes or
+//!   cuts off on an unconverged iterate. After `MAX_UNCONVERGED_CYCLES` such cycles in a row
+//!   the law fails ([`Transition::Fail`]): the flight ends as `guidance_failed`.
+//! - **Out of reach**: when the converged steering needs more Δv than the remaining stages
+//!   hold (the plan continues the last burn past depletion; [`plan`]), the law says so with
+//!   the shortfall and flies that steering to depletion.
+//! - **Across staging** the law hands its last converged solution to the next stage's
+//!   ([`Guidance::handover`]), which starts from it instead of cold: UPFG's state persistence,
+//!   which PEGAS's notes call crucial. A cold start at a stage's ignition far from the
+//!   solution is where the Newton iteration is least sure to converge.
 //! - **Cutoff** on its own velocity-to-go: when the thrust Δv flown since the last solution,
 //!   v_e ln(m_then / m), reaches the Δv to go it predicted. This is a smooth function of the
 //!   mass and is located exactly; it holds under throttling too, since ∫F/m dt = v_e ln(m₀/m)
@@ -32,7 +46,7 @@ pub mod solver;
 use ode::Direction;
 
 use super::seed::SeedGravityTurn;
-use super::{FlightContext, Guidance, Phase, Steering, Transition};
+use super::{FlightContext, Guidance, Handover, Phase, Steering, Transition};
 use crate::dynamics::State;
 use crate::vehicle::Vehicle;
 use plan::BurnPlan;
@@ -66,6 +80,11 @@ pub struct PegSettings {
     pub vehicle_model: Option<Vehicle>,
 }
 
+/// Unconverged cycles in a row after which the law gives up (at a 1 s cycle, 10 s on held
+/// steering: far longer than a converging flight ever needs, short enough that the held
+/// steering is still close to the plan it came from).
+pub const MAX_UNCONVERGED_CYCLES: usize = 10;
+
 #[derive(Clone, Debug)]
 enum Mode {
     /// The open-loop start from the pad.
@@ -81,10 +100,27 @@ enum Mode {
 pub struct Peg {
     settings: PegSettings,
     mode: Mode,
+    /// The steering flown: the last converged solution, or (before any in this flight, with no
+    /// lift-off program to fall back on) the latest iterate, flown without a cutoff.
     solution: Option<PegSolution>,
+    /// Whether `solution` converged.
+    converged: bool,
+    /// Mission time of the last cycle (s).
+    last_cycle_s: f64,
+    /// When the next cycle (or, from the pad, the next engagement attempt) is due (s).
     next_cycle_s: f64,
     /// Mass at which the Δv to go is used up, when the cutoff falls in this stage (kg).
     cutoff_mass_kg: Option<f64>,
+    /// Cycles in a row that did not converge.
+    unconverged_cycles: usize,
+    /// The throttle's acceleration limit, which the plan's burns are flown within (m/s²).
+    max_acceleration_m_s2: f64,
+    /// Thrust Δv flown since the epoch of a solution handed over by the previous stage, for
+    /// the first cycle of this one (m/s).
+    carried_flown_m_s: Option<f64>,
+    /// Whether the log has been told that the target is out of reach.
+    said_out_of_reach: bool,
+    notes: Vec<String>,
 }
 
 /// The insertion conditions PEG aims for: the target orbit at its periapsis (anywhere on a
@@ -100,36 +136,59 @@ pub fn insertion_target(ctx: &FlightContext) -> CutoffTarget {
 
 impl Peg {
     pub fn new(settings: PegSettings) -> Peg {
-        let mode = match &settings.liftoff {
-            Some(l) => Mode::Liftoff(SeedGravityTurn::new(l.pitch_rad, l.vertical_rise_m)),
-            None => Mode::Active,
+        let (mode, engage) = match &settings.liftoff {
+            Some(l) => (
+                Mode::Liftoff(SeedGravityTurn::new(l.pitch_rad, l.vertical_rise_m)),
+                l.engage_time_s,
+            ),
+            None => (Mode::Active, f64::NEG_INFINITY),
         };
         Peg {
             settings,
             mode,
             solution: None,
-            next_cycle_s: f64::INFINITY,
+            converged: false,
+            last_cycle_s: f64::NEG_INFINITY,
+            next_cycle_s: engage,
             cutoff_mass_kg: None,
+            unconverged_cycles: 0,
+            max_acceleration_m_s2: f64::INFINITY,
+            carried_flown_m_s: None,
+            said_out_of_reach: false,
+            notes: Vec::new(),
         }
     }
 
-    /// The latest solution, if PEG has engaged.
+    /// The steering flown, if PEG has engaged: the last converged solution (see
+    /// [`Peg::converged`]).
     pub fn solution(&self) -> Option<&PegSolution> {
         self.solution.as_ref()
     }
 
-    fn engage_time_s(&self) -> f64 {
-        self.settings
-            .liftoff
-            .as_ref()
-            .map_or(f64::NEG_INFINITY, |l| l.engage_time_s)
+    /// Whether the steering flown is a converged solution.
+    pub fn converged(&self) -> bool {
+        self.converged
+    }
+
+    /// The plan of the remaining burns as guidance sees them, at this state.
+    fn plan(&self, state: &State, ctx: &FlightContext) -> BurnPlan {
+        let vehicle = self.settings.vehicle_model.as_ref().unwrap_or(ctx.vehicle);
+        BurnPlan::within(
+            vehicle,
+            ctx.stage_index,
+            state.m,
+            self.max_acceleration_m_s2,
+        )
     }
 
     /// One guidance cycle at this state.
     fn cycle(&mut self, t: f64, state: &State, ctx: &FlightContext) -> Transition {
-        let vehicle = self.settings.vehicle_model.as_ref().unwrap_or(ctx.vehicle);
-        let plan = BurnPlan::from_vehicle(vehicle, ctx.stage_index, state.m);
+        let plan = self.plan(state, ctx);
         let target = insertion_target(ctx);
+        if let (Some(flown), Some(p)) = (self.carried_flown_m_s.take(), &self.solution) {
+            self.solution = Some(p.rebased(flown, state.m));
+        }
+        let previous = self.solution.clone();
         let solution = solver::solve(
             ctx.body,
             &target,
@@ -137,18 +196,93 @@ impl Peg {
             self.settings.free_range,
             t,
             state,
-            self.solution.as_ref(),
+            previous.as_ref(),
         );
+        self.last_cycle_s = t;
+        self.next_cycle_s = t + self.settings.cycle_s;
+        let active = !matches!(self.mode, Mode::Liftoff(_));
+        let capacity = plan.delta_v_m_s();
+        if !solution.converged {
+            return self.hold(t, state, solution, active, capacity);
+        }
+        if self.unconverged_cycles > 0 {
+            self.notes.push(format!(
+                "PEG converged again at t = {t:.3} s ({} predictions), after {} unconverged \
+                 cycles",
+                solution.predictions, self.unconverged_cycles
+            ));
+            self.unconverged_cycles = 0;
+        }
+        if !solution.feasible && !self.said_out_of_reach {
+            self.said_out_of_reach = true;
+            self.notes.push(format!(
+                "the target is out of reach: PEG's converged steering needs {:.1} m/s of \
+                 thrust Δv, the remaining stages hold {capacity:.1} m/s ({:.1} m/s short); \
+                 flying it to depletion",
+                solution.delta_v_to_go_m_s,
+                solution.delta_v_to_go_m_s - capacity
+            ));
+        }
         let current = &plan.burns[0];
         let in_this_stage = solution.feasible
             && solution.delta_v_to_go_m_s <= current.delta_v_m_s(current.burn_time_s);
         self.cutoff_mass_kg = in_this_stage
             .then(|| state.m * (-solution.delta_v_to_go_m_s / current.exhaust_velocity_m_s).exp());
-        self.next_cycle_s = t + self.settings.cycle_s;
-        if solution.time_to_go_s < self.settings.terminal_freeze_s {
+        if active && solution.time_to_go_s < self.settings.terminal_freeze_s {
             self.mode = Mode::Terminal;
         }
         self.solution = Some(solution);
+        self.converged = true;
+        if self.cutoff_mass_kg.is_some_and(|m| state.m <= m) {
+            return Transition::Cutoff;
+        }
+        Transition::Continue
+    }
+
+    /// A cycle that did not converge: keep the last converged steering (freezing on it, if its
+    /// own time-to-go has run under the freeze), or fail after too many such cycles.
+    fn hold(
+        &mut self,
+        t: f64,
+        state: &State,
+        iterate: PegSolution,
+        active: bool,
+        capacity_m_s: f64,
+    ) -> Transition {
+        self.unconverged_cycles += 1;
+        if self.unconverged_cycles == 1 {
+            let held = match (&self.solution, self.converged, active) {
+                (_, _, false) => "the lift-off program".to_string(),
+                (Some(s), true, _) => format!("the converged steering of t = {:.3} s", s.epoch_s),
+                _ => "its unconverged iterate, without a cutoff".to_string(),
+            };
+            self.notes.push(format!(
+                "PEG did not converge at t = {t:.3} s ({} predictions, miss {:.3e} m/s): \
+                 holding {held}",
+                iterate.predictions, iterate.miss_m_s
+            ));
+        }
+        if self.unconverged_cycles > MAX_UNCONVERGED_CYCLES {
+            self.notes.push(format!(
+                "PEG found no converged steering in {MAX_UNCONVERGED_CYCLES} cycles up to \
+                 t = {t:.3} s (last miss {:.3e} m/s; {:.1} m/s to go, the remaining stages \
+                 hold {capacity_m_s:.1} m/s)",
+                iterate.miss_m_s, iterate.delta_v_to_go_m_s
+            ));
+            return Transition::Fail;
+        }
+        if !self.converged {
+            // Nothing converged to hold: fly the iterate, never cutting off on it.
+            self.solution = Some(iterate);
+            self.cutoff_mass_kg = None;
+            return Transition::Continue;
+        }
+        if let Some(held) = &self.solution
+            && active
+            && held.time_to_go_s - (t - held.epoch_s) < self.settings.terminal_freeze_s
+        {
+            self.mode = Mode::Terminal;
+        }
         if self.cutoff_mass_kg.is_some_and(|m| state.m <= m) {
             return Transition::Cutoff;
         }
@@ -170,18 +304,28 @@ impl Guidance for Peg {
     }
 
     fn start(&mut self, t: f64, state: &State, ctx: &FlightContext) -> Transition {
-        let engage_at = self.engage_time_s();
         if let Mode::Liftoff(start) = &mut self.mode {
             start.start(t, state, ctx);
-            if start.phase() != Phase::GravityTurn || t < engage_at {
+            if start.phase() != Phase::GravityTurn || t < self.next_cycle_s {
                 return Transition::Continue;
             }
-            self.mode = Mode::Active;
+            // Engage, if this cycle converges; else the lift-off program flies on and the
+            // next attempt is a cycle later.
+            let transition = self.cycle(t, state, ctx);
+            if self.converged {
+                self.mode = Mode::Active;
+                if let Some(s) = &self.solution
+                    && s.time_to_go_s < self.settings.terminal_freeze_s
+                {
+                    self.mode = Mode::Terminal;
+                }
+            } else {
+                self.solution = None;
+            }
+            return transition;
         }
         match self.mode {
-            Mode::Active if self.solution.as_ref().is_none_or(|s| s.epoch_s != t) => {
-                self.cycle(t, state, ctx)
-            }
+            Mode::Active if self.last_cycle_s != t => self.cycle(t, state, ctx),
             _ => Transition::Continue,
         }
     }
@@ -198,7 +342,7 @@ impl Guidance for Peg {
     fn events(&self) -> Vec<Direction> {
         let cutoff = self.cutoff_mass_kg.map(|_| Direction::Falling);
         match &self.mode {
-            // The start's own events, then the engagement time.
+            // The start's own events, then the engagement (attempt) time.
             Mode::Liftoff(start) => {
                 let mut events = start.events();
                 events.push(Direction::Rising);
@@ -216,7 +360,7 @@ impl Guidance for Peg {
                 if i < start.events().len() {
                     start.event_value(i, t, state, ctx)
                 } else {
-                    t - self.engage_time_s()
+                    t - self.next_cycle_s
                 }
             }
             Mode::Active if i == 0 => t - self.next_cycle_s,
@@ -236,5 +380,32 @@ impl Guidance for Peg {
             Mode::Active if i == 0 => self.cycle(t, state, ctx),
             _ => Transition::Cutoff,
         }
+    }
+
+    fn take_notes(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.notes)
+    }
+
+    fn handover(&self, state: &State, ctx: &FlightContext) -> Option<Handover> {
+        let solution = self.solution.as_ref().filter(|_| self.converged)?;
+        let vehicle = self.settings.vehicle_model.as_ref().unwrap_or(ctx.vehicle);
+        let ve = vehicle.stages[ctx.stage_index].exhaust_velocity_m_s();
+        Some(Handover {
+            solution: solution.clone(),
+            flown_since_m_s: ve * (solution.epoch_mass_kg / state.m).ln(),
+        })
+    }
+
+    fn take_over(&mut self, handover: Handover) {
+        if matches!(self.mode, Mode::Liftoff(_)) {
+            return;
+        }
+        self.solution = Some(handover.solution);
+        self.converged = true;
+        self.carried_flown_m_s = Some(handover.flown_since_m_s);
+    }
+
+    fn plan_within_acceleration(&mut self, max_m_s2: f64) {
+        self.max_acceleration_m_s2 = max_m_s2;
     }
 }

@@ -3,6 +3,19 @@
 //! Each burn is at full, constant thrust F with exhaust velocity v_e from an initial mass m₀, so
 //! its thrust acceleration is a(s) = v_e / (τ − s) with τ = m₀ / ṁ = v_e m₀ / F, and its Δv after
 //! s seconds is the rocket equation v_e ln(τ / (τ − s)). A planned coast may precede a burn.
+//!
+//! Under an acceleration limit a_max (a g-load limit, flown by throttling) the burn is at full
+//! thrust until F / m reaches a_max, at s₁ = τ − v_e / a_max, and at a constant a_max after: the
+//! throttle follows the mass down, the mass falls as m₁ e^(−a_max (s − s₁) / v_e), and the Δv
+//! grows by a_max per second. The rocket equation in Δv against mass holds either way, so the
+//! cutoff mass of a Δv does not depend on the throttle; the time it takes does.
+//!
+//! Past the last stage's depletion the last burn is continued as if it had more propellant: the
+//! schedule of a Δv is then a smooth function of it for every Δv, which the Newton iteration of
+//! a guidance cycle needs (a schedule that stops at depletion makes the miss flat in |v_go| and
+//! the Jacobian singular, so that a target near the vehicle's reach never converged). Such a
+//! schedule is marked infeasible; its excess over the plan's Δv is how far out of reach the
+//! target is.
 
 use crate::vehicle::Vehicle;
 
@@ -16,8 +29,10 @@ pub struct Burn {
     pub exhaust_velocity_m_s: f64,
     /// Mass when the burn starts (now, for the burning stage) (kg).
     pub initial_mass_kg: f64,
-    /// Burn time to depletion at full thrust (s).
+    /// Burn time to depletion, within the acceleration limit (s).
     pub burn_time_s: f64,
+    /// Largest thrust acceleration, held by throttling (m/s²); infinite: none.
+    pub max_acceleration_m_s2: f64,
 }
 
 impl Burn {
@@ -25,29 +40,69 @@ impl Burn {
         self.thrust_n / self.exhaust_velocity_m_s
     }
 
-    /// τ = m₀ / ṁ, the time to burn the whole initial mass (s).
+    /// τ = m₀ / ṁ, the time to burn the whole initial mass at full thrust (s).
     pub fn tau_s(&self) -> f64 {
         self.initial_mass_kg / self.mass_flow_kg_s()
     }
 
-    /// Δv of the first `t` seconds of the burn: v_e ln(τ / (τ − t)).
-    pub fn delta_v_m_s(&self, t: f64) -> f64 {
+    /// When the acceleration limit takes over, s₁ = τ − v_e / a_max, at least 0 (s);
+    /// infinite without a limit.
+    pub fn throttle_time_s(&self) -> f64 {
+        (self.tau_s() - self.exhaust_velocity_m_s / self.max_acceleration_m_s2).max(0.0)
+    }
+
+    /// Δv of the first `t` seconds at full thrust: v_e ln(τ / (τ − t)).
+    fn full_thrust_delta_v_m_s(&self, t: f64) -> f64 {
         -self.exhaust_velocity_m_s * (-t / self.tau_s()).ln_1p()
     }
 
-    /// Burn time that delivers `dv`: τ (1 − e^(−Δv / v_e)).
-    pub fn time_for_delta_v_s(&self, dv: f64) -> f64 {
-        -self.tau_s() * (-dv / self.exhaust_velocity_m_s).exp_m1()
+    /// Δv of the first `t` seconds of the burn: v_e ln(τ / (τ − t)) at full thrust, a_max per
+    /// second after s₁.
+    pub fn delta_v_m_s(&self, t: f64) -> f64 {
+        let s1 = self.throttle_time_s();
+        if t <= s1 {
+            self.full_thrust_delta_v_m_s(t)
+        } else {
+            self.full_thrust_delta_v_m_s(s1) + self.max_acceleration_m_s2 * (t - s1)
+        }
     }
 
-    /// The moments ∫₀ᵗ a(s) sᵏ ds for k = 0, 1, 2. With sᵏ/(τ − s) = τ sᵏ⁻¹/(τ − s) − sᵏ⁻¹,
-    /// M₀ = Δv(t) and Mₖ = τ Mₖ₋₁ − v_e tᵏ / k.
+    /// Burn time that delivers `dv`: τ (1 − e^(−Δv / v_e)) at full thrust, then at a_max.
+    pub fn time_for_delta_v_s(&self, dv: f64) -> f64 {
+        let s1 = self.throttle_time_s();
+        let dv1 = self.full_thrust_delta_v_m_s(s1);
+        if dv <= dv1 {
+            -self.tau_s() * (-dv / self.exhaust_velocity_m_s).exp_m1()
+        } else {
+            s1 + (dv - dv1) / self.max_acceleration_m_s2
+        }
+    }
+
+    /// Burn time from the initial mass down to `mass_kg` (s).
+    pub fn time_to_mass_s(&self, mass_kg: f64) -> f64 {
+        let dv = self.exhaust_velocity_m_s * (self.initial_mass_kg / mass_kg).ln();
+        self.time_for_delta_v_s(dv.max(0.0))
+    }
+
+    /// The moments ∫₀ᵗ a(s) sᵏ ds for k = 0, 1, 2. At full thrust, with
+    /// sᵏ/(τ − s) = τ sᵏ⁻¹/(τ − s) − sᵏ⁻¹, M₀ = Δv(t) and Mₖ = τ Mₖ₋₁ − v_e tᵏ / k; at the
+    /// constant a_max after s₁, a_max (tᵏ⁺¹ − s₁ᵏ⁺¹) / (k + 1).
     fn moments(&self, t: f64) -> [f64; 3] {
         let (tau, ve) = (self.tau_s(), self.exhaust_velocity_m_s);
-        let m0 = self.delta_v_m_s(t);
-        let m1 = tau * m0 - ve * t;
-        let m2 = tau * m1 - ve * t * t / 2.0;
-        [m0, m1, m2]
+        let s1 = self.throttle_time_s();
+        let tf = t.min(s1);
+        let m0 = self.full_thrust_delta_v_m_s(tf);
+        let m1 = tau * m0 - ve * tf;
+        let m2 = tau * m1 - ve * tf * tf / 2.0;
+        if t <= s1 {
+            return [m0, m1, m2];
+        }
+        let a = self.max_acceleration_m_s2;
+        [
+            m0 + a * (t - s1),
+            m1 + a * (t * t - s1 * s1) / 2.0,
+            m2 + a * (t.powi(3) - s1.powi(3)) / 3.0,
+        ]
     }
 }
 
@@ -101,6 +156,17 @@ impl BurnPlan {
     /// The plan of `vehicle` with stage `stage_index` burning at mass `mass_kg`: what is left
     /// of it, then every later stage after its planned coast.
     pub fn from_vehicle(vehicle: &Vehicle, stage_index: usize, mass_kg: f64) -> BurnPlan {
+        BurnPlan::within(vehicle, stage_index, mass_kg, f64::INFINITY)
+    }
+
+    /// The plan as [`BurnPlan::from_vehicle`], every burn flown within a thrust acceleration of
+    /// `max_acceleration_m_s2` (a g-load limit: n_max g₀).
+    pub fn within(
+        vehicle: &Vehicle,
+        stage_index: usize,
+        mass_kg: f64,
+        max_acceleration_m_s2: f64,
+    ) -> BurnPlan {
         let burns = (stage_index..vehicle.stages.len())
             .map(|k| {
                 let stage = &vehicle.stages[k];
@@ -110,14 +176,21 @@ impl BurnPlan {
                 } else {
                     vehicle.ignition_mass_kg(k)
                 };
-                let propellant = initial - vehicle.burnout_mass_kg(k);
-                Burn {
+                let mut burn = Burn {
                     coast_before_s: if current { 0.0 } else { stage.ignition_delay_s },
                     thrust_n: stage.thrust_n(),
                     exhaust_velocity_m_s: stage.exhaust_velocity_m_s(),
                     initial_mass_kg: initial,
-                    burn_time_s: (propellant / stage.mass_flow_kg_s()).max(0.0),
-                }
+                    burn_time_s: 0.0,
+                    max_acceleration_m_s2,
+                };
+                let burnout = vehicle.burnout_mass_kg(k);
+                burn.burn_time_s = if initial > burnout {
+                    burn.time_to_mass_s(burnout)
+                } else {
+                    0.0
+                };
+                burn
             })
             .collect();
         BurnPlan { burns }
@@ -135,10 +208,15 @@ impl BurnPlan {
     pub fn schedule(&self, delta_v: f64) -> Schedule {
         let mut burns = Vec::with_capacity(self.burns.len());
         let (mut t, mut left) = (0.0, delta_v.max(0.0));
-        for burn in &self.burns {
+        let last = self.burns.len().saturating_sub(1);
+        for (k, burn) in self.burns.iter().enumerate() {
             let full = burn.delta_v_m_s(burn.burn_time_s);
             let start = t + burn.coast_before_s;
-            let (duration, dv) = if full >= left {
+            let (duration, dv) = if k == last && full < left {
+                // Past the last stage's depletion: the same burn with more propellant, so that
+                // the schedule stays a smooth function of the Δv asked for (module docs).
+                (burn.time_for_delta_v_s(left), left)
+            } else if full >= left {
                 (burn.time_for_delta_v_s(left).min(burn.burn_time_s), left)
             } else {
                 (burn.burn_time_s, full)
@@ -149,21 +227,23 @@ impl BurnPlan {
                 duration_s: duration,
             });
             t = start + duration;
+            let extended = duration > burn.burn_time_s;
             left -= dv;
             if left <= 0.0 {
                 return Schedule {
                     burns,
                     time_to_go_s: t,
                     delta_v_m_s: delta_v,
-                    feasible: true,
+                    feasible: !extended,
                 };
             }
         }
+        // No burns at all.
         Schedule {
             burns,
             time_to_go_s: t,
-            delta_v_m_s: delta_v - left,
-            feasible: false,
+            delta_v_m_s: 0.0,
+            feasible: delta_v <= 0.0,
         }
     }
 }
@@ -201,6 +281,7 @@ mod tests {
             exhaust_velocity_m_s: 4564.693,
             initial_mass_kg: 42_982.0,
             burn_time_s: 316.0,
+            max_acceleration_m_s2: f64::INFINITY,
         }
     }
 
@@ -259,15 +340,58 @@ mod tests {
     }
 
     #[test]
-    fn a_plan_short_of_delta_v_burns_everything() {
+    fn a_plan_short_of_delta_v_extends_its_last_burn() {
+        // 1000 m/s more than the stage holds: the schedule burns on past depletion at the same
+        // thrust, to the time of the rocket equation τ (1 − e^(−Δv/v_e)), and says it is short.
         let plan = BurnPlan {
             burns: vec![burn(0.0)],
         };
-        let s = plan.schedule(1e4);
-        assert!(!s.feasible);
-        assert!((s.time_to_go_s - 316.0).abs() < 1e-12);
-        assert!((s.delta_v_m_s - plan.delta_v_m_s()).abs() < 1e-9);
         // The seed's stage 2 burnt out: 4564.693 ln(42982 / 27734) ≈ 2000 m/s.
         assert!((plan.delta_v_m_s() - 2000.0).abs() < 1.0);
+        let dv = plan.delta_v_m_s() + 1000.0;
+        let s = plan.schedule(dv);
+        assert!(!s.feasible);
+        let b = burn(0.0);
+        let expected = b.tau_s() * (1.0 - (-dv / b.exhaust_velocity_m_s).exp());
+        assert!(
+            (s.time_to_go_s - expected).abs() < 1e-9,
+            "{}",
+            s.time_to_go_s
+        );
+        assert!(s.time_to_go_s > 316.0);
+        assert!((s.delta_v_m_s - dv).abs() < 1e-9);
+        assert!((s.thrust_integrals().l - dv).abs() < 1e-9);
+        // Just within the plan: feasible.
+        assert!(plan.schedule(plan.delta_v_m_s() - 1e-6).feasible);
+    }
+
+    #[test]
+    fn an_acceleration_limit_stretches_the_burn_at_constant_acceleration() {
+        // Limit 6 m/s²: full thrust until F/m = 6, i.e. m = 220200/6 = 36700 kg, then 6 m/s²
+        // to burnout at 27734 kg. Independent numbers: the full-thrust part takes
+        // (42982 − 36700) / ṁ and gives v_e ln(42982/36700); the rest gives
+        // v_e ln(36700/27734) at 6 m/s², so it lasts that over 6.
+        let b = Burn {
+            max_acceleration_m_s2: 6.0,
+            ..burn(0.0)
+        };
+        let mdot = 220_200.0 / 4564.693;
+        let s1 = (42_982.0 - 36_700.0) / mdot;
+        assert!((b.throttle_time_s() - s1).abs() < 1e-9);
+        let dv_limited = 4564.693 * (36_700.0_f64 / 27_734.0).ln();
+        let t_end = s1 + dv_limited / 6.0;
+        assert!((b.time_to_mass_s(27_734.0) - t_end).abs() < 1e-9);
+        let total = 4564.693 * (42_982.0_f64 / 27_734.0).ln();
+        assert!((b.delta_v_m_s(t_end) - total).abs() < 1e-9);
+        assert!((b.time_for_delta_v_s(total) - t_end).abs() < 1e-9);
+        // Moments against quadrature of min(v_e / (τ − s), 6) sᵏ.
+        let a = |t: f64| (4564.693 / (b.tau_s() - t)).min(6.0);
+        let [m0, m1, m2] = b.moments(t_end);
+        let q0 = quad(|t| a(t), 0.0, s1) + quad(|t| a(t), s1, t_end);
+        let q1 = quad(|t| a(t) * t, 0.0, s1) + quad(|t| a(t) * t, s1, t_end);
+        let q2 = quad(|t| a(t) * t * t, 0.0, s1) + quad(|t| a(t) * t * t, s1, t_end);
+        assert!((m0 - q0).abs() / q0 < 1e-12, "{m0} vs {q0}");
+        assert!((m1 - q1).abs() / q1 < 1e-12, "{m1} vs {q1}");
+        assert!((m2 - q2).abs() / q2 < 1e-12, "{m2} vs {q2}");
     }
 }

@@ -175,11 +175,25 @@ pub struct PegSolution {
     pub converged: bool,
     /// Predictions flown in this cycle.
     pub predictions: usize,
+    /// Norm of the six conditions' miss at this solution (m/s; module documentation).
+    pub miss_m_s: f64,
     /// Jacobian of the miss in the scaled unknowns, for the next cycle's Newton steps.
     jacobian: Matrix6<f64>,
 }
 
 impl PegSolution {
+    /// The same steering seen from a later burn of the plan: `flown_m_s` of its Δv to go have
+    /// been flown since its epoch and the burn goes on from `mass_kg`, so that the next cycle
+    /// warm-starts from it as from a solution of its own stage (UPFG's state persistence
+    /// across staging).
+    pub fn rebased(&self, flown_m_s: f64, mass_kg: f64) -> PegSolution {
+        PegSolution {
+            epoch_mass_kg: mass_kg,
+            delta_v_to_go_m_s: (self.delta_v_to_go_m_s - flown_m_s).max(0.0),
+            ..self.clone()
+        }
+    }
+
     /// Thrust direction at mission time `t`: unit(λ + λ̇ (t − epoch − J/L)).
     pub fn direction(&self, t: f64) -> Vector3<f64> {
         (self.lambda + self.lambda_dot * (t - self.epoch_s - self.t_lambda_s)).normalize()
@@ -195,8 +209,9 @@ impl PegSolution {
 }
 
 /// Integrates the predicted flight of a schedule under a steering from `state`: gravity
-/// always, full thrust along the steering in each burn, each stage starting at its own
-/// ignition mass. Fixed-step DOP853, never straddling a burn's ends.
+/// always, full thrust along the steering in each burn (within its acceleration limit), each
+/// stage starting at its own ignition mass. Fixed-step DOP853, never straddling a burn's ends
+/// or the moment its acceleration limit takes over.
 fn predict(
     body: &Body,
     schedule: &Schedule,
@@ -204,29 +219,38 @@ fn predict(
     direction: impl Fn(f64) -> Vector3<f64>,
 ) -> State {
     let mut y = state.to_vector();
-    let leg = |y: &mut [f64; STATE_DIM], t0: f64, duration: f64, thrust: Option<(f64, f64)>| {
-        if duration <= 0.0 {
-            return;
-        }
-        let rhs = |tau: f64, y: &[f64; STATE_DIM], dy: &mut [f64; STATE_DIM]| {
-            let s = State::from_vector(y);
-            let mut a = body.gravity(&s.r);
-            let mut mdot = 0.0;
-            if let Some((f, ve)) = thrust {
-                a += f / s.m * direction(tau);
-                mdot = f / ve;
+    // (thrust, exhaust velocity, acceleration limit) of a powered leg.
+    let leg =
+        |y: &mut [f64; STATE_DIM], t0: f64, duration: f64, thrust: Option<(f64, f64, f64)>| {
+            if duration <= 0.0 {
+                return;
             }
-            *dy = [s.v.x, s.v.y, s.v.z, a.x, a.y, a.z, -mdot];
+            let rhs = |tau: f64, y: &[f64; STATE_DIM], dy: &mut [f64; STATE_DIM]| {
+                let s = State::from_vector(y);
+                let mut a = body.gravity(&s.r);
+                let mut mdot = 0.0;
+                if let Some((f, ve, a_max)) = thrust {
+                    let f = f.min(a_max * s.m);
+                    a += f / s.m * direction(tau);
+                    mdot = f / ve;
+                }
+                *dy = [s.v.x, s.v.y, s.v.z, a.x, a.y, a.z, -mdot];
+            };
+            let steps = (duration / PREDICTOR_STEP_S).ceil().max(1.0) as usize;
+            *y = ode::integrate_fixed(&rhs, ode::Method::Dop853, t0, *y, t0 + duration, steps);
         };
-        let steps = (duration / PREDICTOR_STEP_S).ceil().max(1.0) as usize;
-        *y = ode::integrate_fixed(&rhs, ode::Method::Dop853, t0, *y, t0 + duration, steps);
-    };
     let mut t = 0.0;
     for b in &schedule.burns {
         leg(&mut y, t, b.start_s - t, None);
         y[6] = b.burn.initial_mass_kg;
-        let thrust = (b.burn.thrust_n, b.burn.exhaust_velocity_m_s);
-        leg(&mut y, b.start_s, b.duration_s, Some(thrust));
+        let thrust = (
+            b.burn.thrust_n,
+            b.burn.exhaust_velocity_m_s,
+            b.burn.max_acceleration_m_s2,
+        );
+        let full = b.burn.throttle_time_s().min(b.duration_s);
+        leg(&mut y, b.start_s, full, Some(thrust));
+        leg(&mut y, b.start_s + full, b.duration_s - full, Some(thrust));
         t = b.start_s + b.duration_s;
     }
     State::from_vector(&y)
@@ -437,6 +461,7 @@ pub fn solve(
         feasible: trial.schedule.feasible,
         converged: trial.converged,
         predictions: cycle.predictions,
+        miss_m_s: trial.miss.norm(),
         jacobian,
     }
 }
