@@ -17,6 +17,7 @@ use ascent::flight::Outcome;
 use ascent::optimize::{AscentOptions, Grid, OptimalAscent, optimal_ascent};
 use ascent::targeting::best_pitch;
 use ascent::{Mission, Scenario};
+use std::sync::OnceLock;
 
 const TEST_GRID: Grid = Grid {
     control_intervals: 10,
@@ -40,6 +41,15 @@ fn solve(altitude_km: f64, allow_coast: bool, vertical_rise_s: Option<f64>) -> O
         },
     )
     .unwrap()
+}
+
+/// The optimum to 200 km circular (without or with a free coast), solved once per test binary:
+/// several tests read it.
+fn optimum_200_km(allow_coast: bool) -> &'static OptimalAscent {
+    static DIRECT: OnceLock<OptimalAscent> = OnceLock::new();
+    static COAST: OnceLock<OptimalAscent> = OnceLock::new();
+    let cell = if allow_coast { &COAST } else { &DIRECT };
+    cell.get_or_init(|| solve(200.0, allow_coast, None))
 }
 
 /// The forward-propagated flight reaches the circular target orbit within 1 km and 1 m/s, with
@@ -78,8 +88,8 @@ fn within(got: f64, want: f64, fraction: f64) -> bool {
 
 #[test]
 fn optimum_to_200_km_without_coast_is_the_collocation_optimum() {
-    let o = solve(200.0, false, None);
-    assert_verified(&o);
+    let o = optimum_200_km(false);
+    assert_verified(o);
     let dv = o.flight.budget.ideal_m_s;
     let mass = o.flight.seco.as_ref().unwrap().state.m;
     assert!(within(dv, 4139.0, 0.0025), "{dv}");
@@ -92,8 +102,8 @@ fn optimum_to_200_km_without_coast_is_the_collocation_optimum() {
 
 #[test]
 fn optimum_to_200_km_with_a_free_coast_is_the_collocation_optimum() {
-    let o = solve(200.0, true, None);
-    assert_verified(&o);
+    let o = optimum_200_km(true);
+    assert_verified(o);
     let dv = o.flight.budget.ideal_m_s;
     let mass = o.flight.seco.as_ref().unwrap().state.m;
     assert!(within(dv, 3821.9, 0.0025), "{dv}");
@@ -131,7 +141,7 @@ fn a_vertical_rise_costs_delta_v() {
     // Vertical for the first 11 s, and dearer than the unconstrained optimum.
     let up = o.steering[0].angle_at(5.0).to_degrees();
     assert!((up - 90.0).abs() < 1e-12);
-    assert!(dv > solve(200.0, false, None).flight.budget.ideal_m_s + 1.0);
+    assert!(dv > optimum_200_km(false).flight.budget.ideal_m_s + 1.0);
 }
 
 #[test]
@@ -190,7 +200,7 @@ fn the_flown_pitch_tables_replay_the_optimisers_trajectory() {
     // events, its own staging and cutoff) against the optimiser's fixed-step shooting nodes:
     // the same trajectory to within 0.5 km at every node, coast included.
     for allow_coast in [false, true] {
-        let o = solve(200.0, allow_coast, None);
+        let o = optimum_200_km(allow_coast);
         let samples = &o.flight.samples;
         let position_at = |t: f64| {
             let i = samples

@@ -210,3 +210,186 @@ fn an_elliptical_target_needs_peg_on_the_last_stage() {
     let err = s.to_mission().unwrap_err().to_string();
     assert!(err.contains("target.apoapsis_altitude_km"), "{err}");
 }
+
+/// The Atlas V 531's core and Centaur (no solid boosters), PEG on both stages: a long first
+/// stage (226 s at lift-off T/W 1.15) that PEG flies from 100 s on. The numbers and their
+/// source (PEGAS's Atlas V definition) are in the example file.
+const ATLAS_V_CORE_PEG: &str = include_str!("../../../examples/atlas-v-core-peg.toml");
+
+/// The events the guidance wrote into the log (non-convergence, out of reach, failure).
+fn guidance_notes(flight: &ascent::Flight) -> Vec<String> {
+    flight
+        .events
+        .iter()
+        .filter(|e| e.kind == ascent::EventKind::Guidance)
+        .map(|e| e.label.clone())
+        .collect()
+}
+
+#[test]
+fn peg_reaches_orbit_from_every_lift_off_program_and_azimuth_of_a_long_first_stage() {
+    // 4 pitch-over angles × 2 vertical rises × 3 azimuths = 24 variants, each also flown at an
+    // azimuth 0.01° away. Every one must reach 200 km circular within 1 km (PEG's cutoff is
+    // within metres), with every guidance cycle converged (no note in the log), and the
+    // neighbour must land within a metre of it: the outcome is not a knife edge.
+    let nominal = mission(ATLAS_V_CORE_PEG);
+    let mut variants = 0;
+    for pitch_deg in [1.0_f64, 2.0, 3.0, 4.0] {
+        for rise_m in [1000.0, 3000.0] {
+            for azimuth_deg in [0.0_f64, 45.0, 90.0] {
+                let mut apoapses = Vec::new();
+                for nudge_deg in [0.0, 0.01] {
+                    let mut m = nominal.clone();
+                    m.launch.azimuth_rad = (azimuth_deg + nudge_deg).to_radians();
+                    let GuidanceLaw::Peg(settings) = &mut m.guidance[0] else {
+                        panic!("stage 1 flies PEG");
+                    };
+                    let liftoff = settings.liftoff.as_mut().unwrap();
+                    liftoff.pitch_rad = pitch_deg.to_radians();
+                    liftoff.vertical_rise_m = rise_m;
+                    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+                    let s = flight.summary(&m);
+                    let name = format!(
+                        "pitch {pitch_deg}°, rise {rise_m} m, az {azimuth_deg}°+{nudge_deg}"
+                    );
+                    assert_eq!(s.outcome, Outcome::Orbit, "{name}: {}", s.message);
+                    assert!(orbit_error_km(&s) < 0.001, "{name}: {s:?}");
+                    let notes = guidance_notes(&flight);
+                    assert!(notes.is_empty(), "{name}: {notes:?}");
+                    apoapses.push(s.apoapsis_altitude_km.unwrap());
+                }
+                assert!((apoapses[0] - apoapses[1]).abs() < 1e-3, "{apoapses:?}");
+                variants += 1;
+            }
+        }
+    }
+    assert_eq!(variants, 24);
+}
+
+#[test]
+fn peg_reaches_400_km_from_the_seed_pad_near_the_optimum() {
+    // The seed vehicle's reach is about 447 km (the minimum-propellant ascent of `ascent
+    // optimize` needs 4974.8 m/s at 440 km, rising 3.3 m/s per km, and the stages hold
+    // 4999.0 m/s). At 400 km PEG once failed from lift-off; the optimum is 4840.8 m/s.
+    let m = to_altitude(SEED_PEG, 400.0);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    let s = flight.summary(&m);
+    assert_eq!(s.outcome, Outcome::Orbit, "{}", s.message);
+    assert!(orbit_error_km(&s) < 0.001, "{s:?}");
+    let excess = s.delta_v_m_s / 4840.8 - 1.0;
+    assert!((0.0..0.001).contains(&excess), "Δv {}", s.delta_v_m_s);
+    assert!(guidance_notes(&flight).is_empty());
+}
+
+#[test]
+fn peg_says_when_the_target_is_out_of_reach() {
+    // 450 km: just beyond the vehicle's reach. PEG's converged steering needs more than the
+    // stages hold; it says by how much from its first cycle and flies to depletion.
+    let m = to_altitude(SEED_PEG, 450.0);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    assert_eq!(
+        flight.outcome,
+        Outcome::PropellantExhausted,
+        "{}",
+        flight.message
+    );
+    let notes = guidance_notes(&flight);
+    assert!(
+        notes[0].starts_with("stage 1: the target is out of reach"),
+        "{notes:?}"
+    );
+    // The shortfall it names is what the optimum's slope predicts: 4974.8 + 3.34 × 10 m/s
+    // against 4999.0 m/s, about 9 m/s for the optimum; PEG's path, a little longer, 12.3.
+    let short: f64 = notes[0]
+        .split(" m/s short")
+        .next()
+        .and_then(|s| s.rsplit('(').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((5.0..20.0).contains(&short), "{short}");
+    // Far out of reach, no steering converges at all: the flight ends as guidance_failed,
+    // naming the stage and the time, after holding the lift-off program for ten cycles.
+    let m = to_altitude(SEED_PEG, 5000.0);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    assert_eq!(flight.outcome, Outcome::GuidanceFailed);
+    assert!(
+        flight.message.starts_with("guidance failed at t = ")
+            && flight
+                .message
+                .contains("during stage 1: PEG found no converged steering"),
+        "{}",
+        flight.message
+    );
+    let notes = guidance_notes(&flight);
+    assert!(
+        notes[0].contains("holding the lift-off program"),
+        "{notes:?}"
+    );
+    assert_eq!(
+        notes.len(),
+        2,
+        "one note when it stops converging, one when it fails"
+    );
+}
+
+#[test]
+fn the_seed_law_with_no_steering_to_the_target_fails_by_name() {
+    // 5000 km: the target's circular speed (2258.5 m/s) is below the horizontal speed at stage-2
+    // ignition, so the seed's time-to-go is negative from the start. The flight once cut
+    // stage 2 off at ignition with nothing burned and called it done.
+    let m = to_altitude(include_str!("../../../examples/seed.toml"), 5000.0);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    assert_eq!(flight.outcome, Outcome::GuidanceFailed);
+    assert!(
+        flight
+            .message
+            .contains("during stage 2: seed_explicit has no steering"),
+        "{}",
+        flight.message
+    );
+    let v_circular = (m.body.gm_m3_s2 / (m.body.equatorial_radius_m + 5e6)).sqrt();
+    assert!(flight.message.contains(&format!("{v_circular:.1} m/s")));
+}
+
+#[test]
+fn peg_under_a_g_limit_freezes_for_its_own_time_to_go_and_inserts_on_target() {
+    // 0.6 g on both stages of the seed vehicle under PEG: stage 2 is throttled from 37.4 t on,
+    // through its terminal freeze. PEG plans the throttled burn (constant acceleration), so
+    // the freeze, entered at the first cycle with t_go < 10 s, lasts between 9 and 10 s, and
+    // the orbit is on target. Planned at full thrust it lasted 11.2 s and missed by 1.8 km.
+    let mut m = mission(SEED_PEG);
+    m.vehicle.stages[0].engine.min_throttle = 0.4;
+    m.vehicle.stages[1].engine.min_throttle = 0.5;
+    m.throttle_limits = ThrottleLimits {
+        max_g_load: Some(0.6),
+        max_dynamic_pressure_pa: None,
+    };
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    let s = flight.summary(&m);
+    assert_eq!(s.outcome, Outcome::Orbit, "{}", s.message);
+    assert!(orbit_error_km(&s) < 0.001, "{s:?}");
+    assert!((s.max_g - 0.6).abs() < 1e-9);
+    let at = |kind: ascent::EventKind| {
+        flight
+            .events
+            .iter()
+            .find(|e| e.kind == kind)
+            .map(|e| e.sample.time_s)
+            .unwrap()
+    };
+    let freeze = at(ascent::EventKind::PhaseStart(
+        ascent::guidance::Phase::TerminalGuidance,
+    ));
+    let limited = flight
+        .events
+        .iter()
+        .filter(|e| {
+            e.kind == ascent::EventKind::Throttle(ascent::guidance::ThrottleMode::GLoadLimit)
+        })
+        .map(|e| e.sample.time_s)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(limited < freeze, "stage 2 throttled before the freeze");
+    let frozen = at(ascent::EventKind::Cutoff) - freeze;
+    assert!((9.0..=10.0).contains(&frozen), "frozen {frozen} s");
+}

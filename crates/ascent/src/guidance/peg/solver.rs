@@ -352,29 +352,47 @@ const JACOBIAN_STEP_M_S: f64 = 1e-3;
 /// Halvings of a Newton step that does not reduce the miss.
 const BACKTRACKS: usize = 5;
 
-/// The first v_go and λ̇ of a cycle. From the last cycle: the same steering function of time
+/// Fractions of the gravity term g t_go in the cold first guess, tried in turn until one
+/// converges: the whole of it suits a short burn; over a long one from the pad, where the
+/// centrifugal relief grows as the speed does, it overestimates the vertical Δv.
+const COLD_GRAVITY_FRACTIONS: [f64; 4] = [1.0, 0.5, 0.25, 0.0];
+
+/// The size of a miss, infinite when a trial went non-finite (a step into a burn that leaves
+/// no mass), so that such a step is never taken.
+fn size(miss: &Vector6<f64>) -> f64 {
+    let n = miss.norm();
+    if n.is_finite() { n } else { f64::INFINITY }
+}
+
+/// The first v_go and λ̇ of a cycle from the last cycle: the same steering function of time
 /// (which the flight has been following), re-expressed about this cycle's J/L, with the Δv to
-/// go less the thrust Δv flown since, v_e ln(m_then / m_now). From nothing: the velocity to the
-/// target's at the current place plus what gravity takes during the burn (g t_go), and no rate.
-fn first_guess(
-    body: &Body,
-    target: &CutoffTarget,
+/// go less the thrust Δv flown since, v_e ln(m_then / m_now).
+fn warm_guess(
     plan: &BurnPlan,
     t: f64,
     state: &State,
-    previous: Option<&PegSolution>,
+    p: &PegSolution,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    if let Some(p) = previous {
-        let flown = plan.burns[0].exhaust_velocity_m_s * (p.epoch_mass_kg / state.m).ln();
-        let l = (p.delta_v_to_go_m_s - flown).max(0.0);
-        let ints = plan.schedule(l).thrust_integrals();
-        let t_lambda = if ints.l > 0.0 { ints.j / ints.l } else { 0.0 };
-        let primer = p.lambda + p.lambda_dot * (t + t_lambda - p.epoch_s - p.t_lambda_s);
-        let norm = primer.norm();
-        return (l * primer / norm, p.lambda_dot / norm);
-    }
+    let flown = plan.burns[0].exhaust_velocity_m_s * (p.epoch_mass_kg / state.m).ln();
+    let l = (p.delta_v_to_go_m_s - flown).max(0.0);
+    let ints = plan.schedule(l).thrust_integrals();
+    let t_lambda = if ints.l > 0.0 { ints.j / ints.l } else { 0.0 };
+    let primer = p.lambda + p.lambda_dot * (t + t_lambda - p.epoch_s - p.t_lambda_s);
+    let norm = primer.norm();
+    (l * primer / norm, p.lambda_dot / norm)
+}
+
+/// The first v_go of a cycle from nothing: the velocity to the target's at the current place
+/// plus a fraction of what gravity takes during the burn (f g t_go), and no rate.
+fn cold_guess(
+    body: &Body,
+    target: &CutoffTarget,
+    plan: &BurnPlan,
+    state: &State,
+    gravity_fraction: f64,
+) -> (Vector3<f64>, Vector3<f64>) {
     let c = target.conditions(&state.r);
-    let g = body.gravity(&state.r);
+    let g = body.gravity(&state.r) * gravity_fraction;
     let mut v_go = c.velocity - state.v;
     for _ in 0..5 {
         let t_go = plan.schedule(v_go.norm()).time_to_go_s;
@@ -384,8 +402,11 @@ fn first_guess(
 }
 
 /// Solves one guidance cycle at mission time `t` and `state` by Newton's method on the six
-/// conditions (module documentation); `previous`, the last cycle's solution in the same stage,
-/// gives the warm start and the Jacobian.
+/// conditions (module documentation). `previous`, the last cycle's solution (in this stage or
+/// handed over by the previous one), gives the warm start and the Jacobian; without it, or if
+/// the warm start does not converge, cold starts are tried in turn
+/// (`COLD_GRAVITY_FRACTIONS`). The result is the first converged solution, or the attempt
+/// with the smallest miss, marked unconverged; `predictions` counts every attempt's.
 pub fn solve(
     body: &Body,
     target: &CutoffTarget,
@@ -395,7 +416,45 @@ pub fn solve(
     state: &State,
     previous: Option<&PegSolution>,
 ) -> PegSolution {
-    let (v_go, lambda_dot) = first_guess(body, target, plan, t, state, previous);
+    let mut predictions = 0;
+    let mut best: Option<PegSolution> = None;
+    let warm = previous.map(|p| (warm_guess(plan, t, state, p), Some(p.jacobian)));
+    let cold = COLD_GRAVITY_FRACTIONS
+        .iter()
+        .map(|&f| (cold_guess(body, target, plan, state, f), None));
+    for ((v_go, lambda_dot), jacobian) in warm.into_iter().chain(cold) {
+        let attempt = newton(
+            body, target, plan, free_range, t, state, v_go, lambda_dot, jacobian,
+        );
+        predictions += attempt.predictions;
+        let better = best.as_ref().is_none_or(|b| attempt.miss_m_s < b.miss_m_s);
+        let converged = attempt.converged;
+        if converged || better {
+            best = Some(attempt);
+        }
+        if converged {
+            break;
+        }
+    }
+    let mut solution = best.expect("at least one attempt");
+    solution.predictions = predictions;
+    solution
+}
+
+/// Newton's method on the six conditions from one first guess; `jacobian`, a carried one
+/// (Broyden-updated from the last cycle), or `None` for a fresh finite-difference one.
+#[allow(clippy::too_many_arguments)]
+fn newton(
+    body: &Body,
+    target: &CutoffTarget,
+    plan: &BurnPlan,
+    free_range: FreeRange,
+    t: f64,
+    state: &State,
+    v_go: Vector3<f64>,
+    lambda_dot: Vector3<f64>,
+    jacobian: Option<Matrix6<f64>>,
+) -> PegSolution {
     let schedule = plan.schedule(v_go.norm());
     let ints = schedule.thrust_integrals();
     let k = (ints.q - ints.s * ints.j / ints.l).abs();
@@ -410,22 +469,25 @@ pub fn solve(
     };
     let mut x = cycle.unknowns(&v_go, &lambda_dot);
     let mut trial = cycle.trial(&x);
-    let mut jacobian = match previous {
-        Some(p) => p.jacobian,
+    let mut fresh = jacobian.is_none();
+    let mut jacobian = match jacobian {
+        Some(j) => j,
         None => cycle.jacobian(&x, &trial.miss),
     };
-    let mut fresh = previous.is_none();
     for _ in 0..MAX_ITERATIONS {
-        if trial.converged {
+        if trial.converged || !size(&trial.miss).is_finite() {
             break;
         }
         let Some(mut step) = jacobian.lu().solve(&(-trial.miss)) else {
+            if fresh {
+                break;
+            }
             jacobian = cycle.jacobian(&x, &trial.miss);
             fresh = true;
             continue;
         };
         let mut next = cycle.trial(&(x + step));
-        if next.miss.norm() >= trial.miss.norm() {
+        if size(&next.miss) >= size(&trial.miss) {
             if !fresh {
                 // The carried Jacobian has gone stale: take a fresh one and retry from here.
                 jacobian = cycle.jacobian(&x, &trial.miss);
@@ -434,11 +496,14 @@ pub fn solve(
             }
             // Far from the solution even a fresh Newton step may overshoot: shorten it.
             for _ in 0..BACKTRACKS {
-                if next.miss.norm() < trial.miss.norm() {
+                if size(&next.miss) < size(&trial.miss) {
                     break;
                 }
                 step /= 2.0;
                 next = cycle.trial(&(x + step));
+            }
+            if !size(&next.miss).is_finite() {
+                break;
             }
         }
         // Broyden's update: J s = Δmiss along the step taken.
@@ -461,7 +526,7 @@ pub fn solve(
         feasible: trial.schedule.feasible,
         converged: trial.converged,
         predictions: cycle.predictions,
-        miss_m_s: trial.miss.norm(),
+        miss_m_s: size(&trial.miss),
         jacobian,
     }
 }
