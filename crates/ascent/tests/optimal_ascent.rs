@@ -224,3 +224,23 @@ fn the_flown_pitch_tables_replay_the_optimisers_trajectory() {
         }
     }
 }
+
+#[test]
+fn a_target_beyond_the_vehicles_reach_is_named_so() {
+    // The seed vehicle's reach is 447 km (the optimum there needs 4998.1 m/s of the 4999.0 it
+    // holds; PEG reaches 446 km). At 500 km the optimiser burns everything and still misses:
+    // that is the answer, not a solver failure.
+    let err = optimal_ascent(
+        &mission(500.0),
+        &AscentOptions {
+            grid: TEST_GRID,
+            ..AscentOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, ascent::optimize::OptimizeError::OutOfReach { .. }),
+        "{err}"
+    );
+    assert!(err.to_string().starts_with("the target is out of reach"));
+}

@@ -109,6 +109,14 @@ pub enum OptimizeError {
         "the optimiser stopped {violation:.3e} (scaled) away from meeting its constraints ({status})"
     )]
     NotConverged { violation: f64, status: String },
+    /// The closest ascent the optimiser found burns the last stage to depletion and still
+    /// misses the orbit: the target is beyond the vehicle's reach (with this staging and, if
+    /// any, the coast allowed).
+    #[error(
+        "the target is out of reach: the closest ascent the optimiser found burns every stage \
+         to depletion and still misses the orbit by {violation:.3e} (scaled; {status})"
+    )]
+    OutOfReach { violation: f64, status: String },
     #[error("the optimal steering could not be flown: {0}")]
     Flight(#[from] FlightError),
 }
@@ -168,6 +176,9 @@ const STALL_ITERATIONS: usize = 5;
 /// Most evaluations SLSQP may make.
 const MAX_EVALUATIONS: usize = 3000;
 
+/// A last burn within this fraction of the stage's burn time burns it to depletion.
+const DEPLETED: f64 = 1e-6;
+
 /// The first guess of a free coast (s).
 const COAST_GUESS_S: f64 = 100.0;
 
@@ -183,13 +194,19 @@ pub fn optimal_ascent(
     })?;
     let x0 = tr.guess(&guide, COAST_GUESS_S);
     let (x, solver) = solve(&tr, x0)?;
+    let n = mission.vehicle.stages.len();
     if solver.max_violation > CONVERGED_VIOLATION {
-        return Err(OptimizeError::NotConverged {
-            violation: solver.max_violation,
-            status: solver.status,
+        // Minimum propellant with the constraints unmet and no propellant left to spend: the
+        // propellant, not the solver, is what stops it.
+        let depleted =
+            tr.last_burn_s(&x) >= (1.0 - DEPLETED) * mission.vehicle.stages[n - 1].burn_time_s();
+        let (violation, status) = (solver.max_violation, solver.status);
+        return Err(if depleted {
+            OptimizeError::OutOfReach { violation, status }
+        } else {
+            OptimizeError::NotConverged { violation, status }
         });
     }
-    let n = mission.vehicle.stages.len();
     let steering = (0..n)
         .map(|k| {
             let (t, a) = tr.steering(k, &x);
