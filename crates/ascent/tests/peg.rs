@@ -393,3 +393,41 @@ fn peg_under_a_g_limit_freezes_for_its_own_time_to_go_and_inserts_on_target() {
     let frozen = at(ascent::EventKind::Cutoff) - freeze;
     assert!((9.0..=10.0).contains(&frozen), "frozen {frozen} s");
 }
+
+#[test]
+fn peg_on_stage_2_alone_converges_from_every_meco_of_the_seed_pitch_range() {
+    // The seed's stage 1 (gravity turn) at pitch-overs from 3° to 6.5°, then PEG from a cold
+    // start at stage-2 ignition: every cycle converges. Where the MECO leaves the orbit within
+    // reach, PEG reaches it; where not (the steepest and flattest starts), it says by how much
+    // it is short and burns to depletion, never flying an unconverged iterate.
+    let mut m = Scenario::seed().to_mission().unwrap();
+    m.guidance[1] = GuidanceLaw::Peg(ascent::guidance::PegSettings {
+        cycle_s: 1.0,
+        terminal_freeze_s: 10.0,
+        free_range: FreeRange::Transversality,
+        liftoff: None,
+        vehicle_model: None,
+    });
+    let (mut reached, mut short) = (0, 0);
+    for pitch_deg in [3.0_f64, 3.5, 4.0, 4.35, 5.0, 5.5, 6.0, 6.5] {
+        *m.guidance[0].pitch_over_angle_mut().unwrap() = pitch_deg.to_radians();
+        let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+        let notes = guidance_notes(&flight);
+        let s = flight.summary(&m);
+        match s.outcome {
+            Outcome::Orbit => {
+                assert!(orbit_error_km(&s) < 0.001, "{pitch_deg}°: {s:?}");
+                assert!(notes.is_empty(), "{pitch_deg}°: {notes:?}");
+                reached += 1;
+            }
+            Outcome::PropellantExhausted => {
+                assert_eq!(notes.len(), 1, "{pitch_deg}°: {notes:?}");
+                assert!(notes[0].contains("out of reach"), "{pitch_deg}°: {notes:?}");
+                short += 1;
+            }
+            other => panic!("{pitch_deg}°: {other:?}: {}", s.message),
+        }
+    }
+    // Measured: 3.5° to 6° reach it; 3° and 6.5° leave it out of reach.
+    assert_eq!((reached, short), (6, 2));
+}
