@@ -387,7 +387,7 @@ mod tests {
         // Moments against quadrature of min(v_e / (τ − s), 6) sᵏ.
         let a = |t: f64| (4564.693 / (b.tau_s() - t)).min(6.0);
         let [m0, m1, m2] = b.moments(t_end);
-        let q0 = quad(|t| a(t), 0.0, s1) + quad(|t| a(t), s1, t_end);
+        let q0 = quad(a, 0.0, s1) + quad(a, s1, t_end);
         let q1 = quad(|t| a(t) * t, 0.0, s1) + quad(|t| a(t) * t, s1, t_end);
         let q2 = quad(|t| a(t) * t * t, 0.0, s1) + quad(|t| a(t) * t * t, s1, t_end);
         assert!((m0 - q0).abs() / q0 < 1e-12, "{m0} vs {q0}");
