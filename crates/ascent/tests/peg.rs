@@ -431,3 +431,47 @@ fn peg_on_stage_2_alone_converges_from_every_meco_of_the_seed_pitch_range() {
     // Measured: 3.5° to 6° reach it; 3° and 6.5° leave it out of reach.
     assert_eq!((reached, short), (6, 2));
 }
+
+#[test]
+fn a_solution_handed_across_staging_starts_the_next_stage_warm() {
+    // At the seed's MECO (PEG on both stages, 400 km), the last stage-1 solution re-based to
+    // stage 2's ignition mass warm-starts stage 2's first cycle: it converges in at most two
+    // predictions, to the same cutoff as a cold start, which needs many more.
+    let m = to_altitude(SEED_PEG, 400.0);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    let meco = flight.meco.as_ref().unwrap().state;
+    let frame = m.launch_frame();
+    let target = CutoffTarget::Insertion {
+        radius_m: m.target.radius_m(&m.body),
+        speed_m_s: m.target.insertion_speed_m_s(&m.body),
+        flight_path_angle_rad: 0.0,
+        plane_normal: frame.plane_normal(),
+    };
+    let t = flight.meco.as_ref().unwrap().time_s;
+    let solve = |stage: usize, state: &State, previous: Option<&solver::PegSolution>| {
+        let plan = BurnPlan::from_vehicle(&m.vehicle, stage, state.m);
+        let s = solver::solve(
+            &m.body,
+            &target,
+            &plan,
+            FreeRange::Transversality,
+            t,
+            state,
+            previous,
+        );
+        assert!(s.converged && s.feasible, "{s:?}");
+        s
+    };
+    let last_of_stage_1 = solve(0, &meco, None);
+    let lit = State {
+        m: m.vehicle.ignition_mass_kg(1),
+        ..meco
+    };
+    let cold = solve(1, &lit, None);
+    let handed = last_of_stage_1.rebased(0.0, lit.m);
+    let warm = solve(1, &lit, Some(&handed));
+    assert!(warm.predictions <= 2, "{} predictions", warm.predictions);
+    assert!(cold.predictions > 10, "{} predictions", cold.predictions);
+    assert!((warm.time_to_go_s - cold.time_to_go_s).abs() < 1e-6);
+    assert!((warm.delta_v_to_go_m_s - cold.delta_v_to_go_m_s).abs() < 1e-6);
+}
