@@ -148,13 +148,15 @@ fn flight_outcomes() -> Vec<Outcome> {
         Outcome::PropellantExhausted,
         Outcome::Impact,
         Outcome::EndCondition,
+        Outcome::GuidanceFailed,
     ];
     for o in all {
         match o {
             Outcome::Orbit
             | Outcome::PropellantExhausted
             | Outcome::Impact
-            | Outcome::EndCondition => {}
+            | Outcome::EndCondition
+            | Outcome::GuidanceFailed => {}
         }
     }
     all.to_vec()

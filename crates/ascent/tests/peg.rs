@@ -210,3 +210,268 @@ fn an_elliptical_target_needs_peg_on_the_last_stage() {
     let err = s.to_mission().unwrap_err().to_string();
     assert!(err.contains("target.apoapsis_altitude_km"), "{err}");
 }
+
+/// The Atlas V 531's core and Centaur (no solid boosters), PEG on both stages: a long first
+/// stage (226 s at lift-off T/W 1.15) that PEG flies from 100 s on. The numbers and their
+/// source (PEGAS's Atlas V definition) are in the example file.
+const ATLAS_V_CORE_PEG: &str = include_str!("../../../examples/atlas-v-core-peg.toml");
+
+/// The events the guidance wrote into the log (non-convergence, out of reach, failure).
+fn guidance_notes(flight: &ascent::Flight) -> Vec<String> {
+    flight
+        .events
+        .iter()
+        .filter(|e| e.kind == ascent::EventKind::Guidance)
+        .map(|e| e.label.clone())
+        .collect()
+}
+
+#[test]
+fn peg_reaches_orbit_from_every_lift_off_program_and_azimuth_of_a_long_first_stage() {
+    // 4 pitch-over angles × 2 vertical rises × 3 azimuths = 24 variants, each also flown at an
+    // azimuth 0.01° away. Every one must reach 200 km circular within 1 km (PEG's cutoff is
+    // within metres), with every guidance cycle converged (no note in the log), and the
+    // neighbour must land within a metre of it: the outcome is not a knife edge.
+    let nominal = mission(ATLAS_V_CORE_PEG);
+    let mut variants = 0;
+    for pitch_deg in [1.0_f64, 2.0, 3.0, 4.0] {
+        for rise_m in [1000.0, 3000.0] {
+            for azimuth_deg in [0.0_f64, 45.0, 90.0] {
+                let mut apoapses = Vec::new();
+                for nudge_deg in [0.0, 0.01] {
+                    let mut m = nominal.clone();
+                    m.launch.azimuth_rad = (azimuth_deg + nudge_deg).to_radians();
+                    let GuidanceLaw::Peg(settings) = &mut m.guidance[0] else {
+                        panic!("stage 1 flies PEG");
+                    };
+                    let liftoff = settings.liftoff.as_mut().unwrap();
+                    liftoff.pitch_rad = pitch_deg.to_radians();
+                    liftoff.vertical_rise_m = rise_m;
+                    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+                    let s = flight.summary(&m);
+                    let name = format!(
+                        "pitch {pitch_deg}°, rise {rise_m} m, az {azimuth_deg}°+{nudge_deg}"
+                    );
+                    assert_eq!(s.outcome, Outcome::Orbit, "{name}: {}", s.message);
+                    assert!(orbit_error_km(&s) < 0.001, "{name}: {s:?}");
+                    let notes = guidance_notes(&flight);
+                    assert!(notes.is_empty(), "{name}: {notes:?}");
+                    apoapses.push(s.apoapsis_altitude_km.unwrap());
+                }
+                assert!((apoapses[0] - apoapses[1]).abs() < 1e-3, "{apoapses:?}");
+                variants += 1;
+            }
+        }
+    }
+    assert_eq!(variants, 24);
+}
+
+#[test]
+fn peg_reaches_400_km_from_the_seed_pad_near_the_optimum() {
+    // The seed vehicle's reach is about 447 km (the minimum-propellant ascent of `ascent
+    // optimize` needs 4974.8 m/s at 440 km, rising 3.3 m/s per km, and the stages hold
+    // 4999.0 m/s). At 400 km PEG once failed from lift-off; the optimum is 4840.8 m/s.
+    let m = to_altitude(SEED_PEG, 400.0);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    let s = flight.summary(&m);
+    assert_eq!(s.outcome, Outcome::Orbit, "{}", s.message);
+    assert!(orbit_error_km(&s) < 0.001, "{s:?}");
+    let excess = s.delta_v_m_s / 4840.8 - 1.0;
+    assert!((0.0..0.001).contains(&excess), "Δv {}", s.delta_v_m_s);
+    assert!(guidance_notes(&flight).is_empty());
+}
+
+#[test]
+fn peg_says_when_the_target_is_out_of_reach() {
+    // 450 km: just beyond the vehicle's reach. PEG's converged steering needs more than the
+    // stages hold; it says by how much from its first cycle and flies to depletion.
+    let m = to_altitude(SEED_PEG, 450.0);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    assert_eq!(
+        flight.outcome,
+        Outcome::PropellantExhausted,
+        "{}",
+        flight.message
+    );
+    let notes = guidance_notes(&flight);
+    assert!(
+        notes[0].starts_with("stage 1: the target is out of reach"),
+        "{notes:?}"
+    );
+    // The shortfall it names is what the optimum's slope predicts: 4974.8 + 3.34 × 10 m/s
+    // against 4999.0 m/s, about 9 m/s for the optimum; PEG's path, a little longer, 12.3.
+    let short: f64 = notes[0]
+        .split(" m/s short")
+        .next()
+        .and_then(|s| s.rsplit('(').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((5.0..20.0).contains(&short), "{short}");
+    // Far out of reach, no steering converges at all: the flight ends as guidance_failed,
+    // naming the stage and the time, after holding the lift-off program for ten cycles.
+    let m = to_altitude(SEED_PEG, 5000.0);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    assert_eq!(flight.outcome, Outcome::GuidanceFailed);
+    assert!(
+        flight.message.starts_with("guidance failed at t = ")
+            && flight
+                .message
+                .contains("during stage 1: PEG found no converged steering"),
+        "{}",
+        flight.message
+    );
+    let notes = guidance_notes(&flight);
+    assert!(
+        notes[0].contains("holding the lift-off program"),
+        "{notes:?}"
+    );
+    assert_eq!(
+        notes.len(),
+        2,
+        "one note when it stops converging, one when it fails"
+    );
+}
+
+#[test]
+fn the_seed_law_with_no_steering_to_the_target_fails_by_name() {
+    // 5000 km: the target's circular speed (2258.5 m/s) is below the horizontal speed at stage-2
+    // ignition, so the seed's time-to-go is negative from the start. The flight once cut
+    // stage 2 off at ignition with nothing burned and called it done.
+    let m = to_altitude(include_str!("../../../examples/seed.toml"), 5000.0);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    assert_eq!(flight.outcome, Outcome::GuidanceFailed);
+    assert!(
+        flight
+            .message
+            .contains("during stage 2: seed_explicit has no steering"),
+        "{}",
+        flight.message
+    );
+    let v_circular = (m.body.gm_m3_s2 / (m.body.equatorial_radius_m + 5e6)).sqrt();
+    assert!(flight.message.contains(&format!("{v_circular:.1} m/s")));
+}
+
+#[test]
+fn peg_under_a_g_limit_freezes_for_its_own_time_to_go_and_inserts_on_target() {
+    // 0.6 g on both stages of the seed vehicle under PEG: stage 2 is throttled from 37.4 t on,
+    // through its terminal freeze. PEG plans the throttled burn (constant acceleration), so
+    // the freeze, entered at the first cycle with t_go < 10 s, lasts between 9 and 10 s, and
+    // the orbit is on target. Planned at full thrust it lasted 11.2 s and missed by 1.8 km.
+    let mut m = mission(SEED_PEG);
+    m.vehicle.stages[0].engine.min_throttle = 0.4;
+    m.vehicle.stages[1].engine.min_throttle = 0.5;
+    m.throttle_limits = ThrottleLimits {
+        max_g_load: Some(0.6),
+        max_dynamic_pressure_pa: None,
+    };
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    let s = flight.summary(&m);
+    assert_eq!(s.outcome, Outcome::Orbit, "{}", s.message);
+    assert!(orbit_error_km(&s) < 0.001, "{s:?}");
+    assert!((s.max_g - 0.6).abs() < 1e-9);
+    let at = |kind: ascent::EventKind| {
+        flight
+            .events
+            .iter()
+            .find(|e| e.kind == kind)
+            .map(|e| e.sample.time_s)
+            .unwrap()
+    };
+    let freeze = at(ascent::EventKind::PhaseStart(
+        ascent::guidance::Phase::TerminalGuidance,
+    ));
+    let limited = flight
+        .events
+        .iter()
+        .filter(|e| {
+            e.kind == ascent::EventKind::Throttle(ascent::guidance::ThrottleMode::GLoadLimit)
+        })
+        .map(|e| e.sample.time_s)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(limited < freeze, "stage 2 throttled before the freeze");
+    let frozen = at(ascent::EventKind::Cutoff) - freeze;
+    assert!((9.0..=10.0).contains(&frozen), "frozen {frozen} s");
+}
+
+#[test]
+fn peg_on_stage_2_alone_converges_from_every_meco_of_the_seed_pitch_range() {
+    // The seed's stage 1 (gravity turn) at pitch-overs from 3° to 6.5°, then PEG from a cold
+    // start at stage-2 ignition: every cycle converges. Where the MECO leaves the orbit within
+    // reach, PEG reaches it; where not (the steepest and flattest starts), it says by how much
+    // it is short and burns to depletion, never flying an unconverged iterate.
+    let mut m = Scenario::seed().to_mission().unwrap();
+    m.guidance[1] = GuidanceLaw::Peg(ascent::guidance::PegSettings {
+        cycle_s: 1.0,
+        terminal_freeze_s: 10.0,
+        free_range: FreeRange::Transversality,
+        liftoff: None,
+        vehicle_model: None,
+    });
+    let (mut reached, mut short) = (0, 0);
+    for pitch_deg in [3.0_f64, 3.5, 4.0, 4.35, 5.0, 5.5, 6.0, 6.5] {
+        *m.guidance[0].pitch_over_angle_mut().unwrap() = pitch_deg.to_radians();
+        let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+        let notes = guidance_notes(&flight);
+        let s = flight.summary(&m);
+        match s.outcome {
+            Outcome::Orbit => {
+                assert!(orbit_error_km(&s) < 0.001, "{pitch_deg}°: {s:?}");
+                assert!(notes.is_empty(), "{pitch_deg}°: {notes:?}");
+                reached += 1;
+            }
+            Outcome::PropellantExhausted => {
+                assert_eq!(notes.len(), 1, "{pitch_deg}°: {notes:?}");
+                assert!(notes[0].contains("out of reach"), "{pitch_deg}°: {notes:?}");
+                short += 1;
+            }
+            other => panic!("{pitch_deg}°: {other:?}: {}", s.message),
+        }
+    }
+    // Measured: 3.5° to 6° reach it; 3° and 6.5° leave it out of reach.
+    assert_eq!((reached, short), (6, 2));
+}
+
+#[test]
+fn a_solution_handed_across_staging_starts_the_next_stage_warm() {
+    // At the seed's MECO (PEG on both stages, 400 km), the last stage-1 solution re-based to
+    // stage 2's ignition mass warm-starts stage 2's first cycle: it converges in at most two
+    // predictions, to the same cutoff as a cold start, which needs many more.
+    let m = to_altitude(SEED_PEG, 400.0);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    let meco = flight.meco.as_ref().unwrap().state;
+    let frame = m.launch_frame();
+    let target = CutoffTarget::Insertion {
+        radius_m: m.target.radius_m(&m.body),
+        speed_m_s: m.target.insertion_speed_m_s(&m.body),
+        flight_path_angle_rad: 0.0,
+        plane_normal: frame.plane_normal(),
+    };
+    let t = flight.meco.as_ref().unwrap().time_s;
+    let solve = |stage: usize, state: &State, previous: Option<&solver::PegSolution>| {
+        let plan = BurnPlan::from_vehicle(&m.vehicle, stage, state.m);
+        let s = solver::solve(
+            &m.body,
+            &target,
+            &plan,
+            FreeRange::Transversality,
+            t,
+            state,
+            previous,
+        );
+        assert!(s.converged && s.feasible, "{s:?}");
+        s
+    };
+    let last_of_stage_1 = solve(0, &meco, None);
+    let lit = State {
+        m: m.vehicle.ignition_mass_kg(1),
+        ..meco
+    };
+    let cold = solve(1, &lit, None);
+    let handed = last_of_stage_1.rebased(0.0, lit.m);
+    let warm = solve(1, &lit, Some(&handed));
+    assert!(warm.predictions <= 2, "{} predictions", warm.predictions);
+    assert!(cold.predictions > 10, "{} predictions", cold.predictions);
+    assert!((warm.time_to_go_s - cold.time_to_go_s).abs() < 1e-6);
+    assert!((warm.delta_v_to_go_m_s - cold.delta_v_to_go_m_s).abs() < 1e-6);
+}
