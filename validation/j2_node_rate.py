@@ -1,6 +1,6 @@
 """Node rate of a J2 coast around Mars, by an independent SciPy integration.
 
-The same orbit as crates/ascent/tests/j2_coast.rs (the `mars` preset's mu, R and J2; circular
+The same orbit as crates/ascent/tests/it/j2_coast.rs (the `mars` preset's mu, R and J2; circular
 at 200 km, inclination 25 deg, starting at the ascending node on the x axis), integrated with
 SciPy's DOP853 at rtol 1e-12 in a rewrite of the J2 acceleration that shares no code with the
 crate. Prints the least-squares node rate over 10 orbits (samples every 20 s), the first-order

@@ -4,7 +4,7 @@ with SciPy's DOP853 (rtol = atol = 1e-12) and exact event location.
 
 It shares no code with `ascent`: frame, guidance and events are written from the paper alone, in
 the seed's own frame (launch at (0, R, 0), Mars rotating clockwise about z). `ascent`'s test
-`crates/ascent/tests/seed_reference.rs` holds the numbers this script printed.
+`crates/ascent/tests/it/seed_reference.rs` holds the numbers this script printed.
 
     pip install numpy scipy && python3 validation/seed_reference.py
 """

@@ -1,5 +1,5 @@
 //! The column headers of the CSV files a run writes, as constants: the binary writes them and
-//! the documentation test (`tests/docs_keys.rs`) checks that `docs/output.md` lists exactly
+//! the documentation test (`tests/it/docs_keys.rs`) checks that `docs/output.md` lists exactly
 //! these.
 
 /// Columns of `events.csv`, one row per event of the timeline.

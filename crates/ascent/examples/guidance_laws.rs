@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p ascent --example guidance_laws`
 
-#[path = "../tests/common/mod.rs"]
+#[path = "../tests/it/common/mod.rs"]
 mod common;
 
 use ascent::guidance::{

@@ -8,7 +8,7 @@
 //! s.y, s.dense_output()(0.15), s.dense_output()(0.35)
 //! ```
 
-mod common;
+use crate::common;
 
 use common::*;
 use ode::{DenseStep, Method, Options, integrate};

@@ -5,7 +5,7 @@ use ascent::optimize::{AscentOptions, Grid, OptimizeError, optimal_ascent};
 use ascent::scenario::{LIMITS, MAX_OUTPUT_ROWS, SEED_SCENARIO_TOML};
 use ascent::{Scenario, ScenarioError};
 
-const NESC_09: &str = include_str!("../../../examples/nesc-atmos-09.toml");
+const NESC_09: &str = include_str!("../../../../examples/nesc-atmos-09.toml");
 
 fn seed_with(from: &str, to: &str) -> Result<ascent::Mission, ScenarioError> {
     assert!(SEED_SCENARIO_TOML.contains(from), "`{from}` does not apply");
@@ -153,13 +153,13 @@ fn a_value_is_refused_whether_or_not_the_flight_uses_it() {
 /// The shipped examples, whose keys between them write most of the table's.
 const EXAMPLES: [&str; 9] = [
     SEED_SCENARIO_TOML,
-    include_str!("../../../examples/seed-peg.toml"),
-    include_str!("../../../examples/seed-g-limit.toml"),
-    include_str!("../../../examples/seed-linear-tangent.toml"),
-    include_str!("../../../examples/seed-drag.toml"),
-    include_str!("../../../examples/methalox.toml"),
-    include_str!("../../../examples/jezero-25deg.toml"),
-    include_str!("../../../examples/nesc-atmos-01.toml"),
+    include_str!("../../../../examples/seed-peg.toml"),
+    include_str!("../../../../examples/seed-g-limit.toml"),
+    include_str!("../../../../examples/seed-linear-tangent.toml"),
+    include_str!("../../../../examples/seed-drag.toml"),
+    include_str!("../../../../examples/methalox.toml"),
+    include_str!("../../../../examples/jezero-25deg.toml"),
+    include_str!("../../../../examples/nesc-atmos-01.toml"),
     NESC_09,
 ];
 
@@ -212,7 +212,7 @@ fn every_limited_key_the_examples_write_is_refused_past_either_end() {
 
 #[test]
 fn the_notes_list_every_range_of_the_table() {
-    let notes = include_str!("../../../docs/validation.md");
+    let notes = include_str!("../../../../docs/validation.md");
     for limit in LIMITS {
         let row = format!("| `{}` | {} |", limit.key, limit.range);
         assert!(notes.contains(&row), "docs/validation.md lacks {row}");

@@ -53,10 +53,11 @@ impl Guidance for FixedDirection {
     }
 }
 
-pub const SEED_PEG: &str = include_str!("../../../../examples/seed-peg.toml");
-pub const SEED_PEG_COAST: &str = include_str!("../../../../examples/seed-peg-coast.toml");
-pub const SEED_LINEAR_TANGENT: &str = include_str!("../../../../examples/seed-linear-tangent.toml");
-pub const SEED_G_LIMIT: &str = include_str!("../../../../examples/seed-g-limit.toml");
+pub const SEED_PEG: &str = include_str!("../../../../../examples/seed-peg.toml");
+pub const SEED_PEG_COAST: &str = include_str!("../../../../../examples/seed-peg-coast.toml");
+pub const SEED_LINEAR_TANGENT: &str =
+    include_str!("../../../../../examples/seed-linear-tangent.toml");
+pub const SEED_G_LIMIT: &str = include_str!("../../../../../examples/seed-g-limit.toml");
 
 /// The minimum-propellant Δv to 200 km circular of the seed vehicle, from an independent
 /// direct-collocation solution checked by forward integration (m/s): stage 2 lit at MECO, and

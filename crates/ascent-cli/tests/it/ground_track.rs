@@ -9,7 +9,7 @@ use ascent_cli::plot::SeriesData;
 #[test]
 fn jezero_ground_track_reaches_the_inclination_and_marks_the_events() {
     let scenario =
-        Scenario::from_toml(include_str!("../../../examples/jezero-25deg.toml")).unwrap();
+        Scenario::from_toml(include_str!("../../../../examples/jezero-25deg.toml")).unwrap();
     let mission = scenario
         .to_mission()
         .unwrap()
@@ -69,7 +69,7 @@ fn an_unpowered_flight_is_plotted_whole_and_without_a_target() {
     // NASA's Atmos_09: 30 s of a ballistic sphere. Every figure's time or range window covers
     // the whole flight, and no figure draws a target orbit the vehicle does not have.
     let scenario =
-        Scenario::from_toml(include_str!("../../../examples/nesc-atmos-09.toml")).unwrap();
+        Scenario::from_toml(include_str!("../../../../examples/nesc-atmos-09.toml")).unwrap();
     let mission = scenario.to_mission().unwrap();
     let flight = mission.fly(&mission.full_run()).unwrap();
     let figures = run_figures(&mission, &flight);

@@ -1,7 +1,7 @@
 //! Option validation, failure modes (non-finite derivatives, too many steps, step-size
 //! underflow) and the exact evaluation-count identities.
 
-mod common;
+use crate::common;
 
 use common::*;
 use ode::{Direction, Error, Event, Method, Options, Stop, integrate};

@@ -1,17 +1,9 @@
 //! `ascent optimize` through the binary, and its outputs flown back through `ascent run`.
 
+use crate::common::{ascent, json_of};
 use ascent::Scenario;
 use ascent::scenario::GuidanceSpec;
-use assert_cmd::Command;
 use predicates::prelude::*;
-
-fn ascent() -> Command {
-    Command::cargo_bin("ascent").unwrap()
-}
-
-fn json_of(out: &assert_cmd::assert::Assert) -> serde_json::Value {
-    serde_json::from_slice(&out.get_output().stdout).unwrap()
-}
 
 #[test]
 fn optimize_with_coast_reports_the_verified_optimum_and_its_files_fly_again() {

@@ -1,7 +1,7 @@
 //! Cross-check against the `ode_solvers` crate (an independent implementation of Hairer's
 //! DOPRI5 and DOP853): same problem, same tolerances, final states agree to tolerance level.
 
-mod common;
+use crate::common;
 
 use common::*;
 use ode::{Method, integrate};

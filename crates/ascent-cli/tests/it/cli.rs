@@ -2,19 +2,10 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
+use crate::common::{ascent, example, json};
 use predicates::prelude::*;
 
-const SEED: &str = include_str!("../../../examples/seed.toml");
-
-fn ascent() -> Command {
-    Command::cargo_bin("ascent").unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = ascent().args(args).arg("--json").assert().success();
-    serde_json::from_slice(&out.get_output().stdout).unwrap()
-}
+const SEED: &str = include_str!("../../../../examples/seed.toml");
 
 #[test]
 fn no_arguments_runs_the_seed_and_prints_the_summary() {
@@ -345,10 +336,6 @@ fn bad_command_line_values_are_rejected() {
         &out,
     );
     ascent().args(["run", "--bogus"]).assert().code(2);
-}
-
-fn example(name: &str) -> String {
-    format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
 #[test]

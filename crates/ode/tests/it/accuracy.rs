@@ -1,7 +1,7 @@
 //! Accuracy against analytic solutions: harmonic oscillator (endpoint and dense output), Kepler
 //! orbit (return to start, invariants), backward integration, a linear problem.
 
-mod common;
+use crate::common;
 
 use common::*;
 use ode::{DenseStep, Method, Stop, integrate};

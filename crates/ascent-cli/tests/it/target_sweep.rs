@@ -1,16 +1,7 @@
 //! `ascent target` and `ascent sweep` through the binary.
 
-use assert_cmd::Command;
+use crate::common::{ascent, json};
 use predicates::prelude::*;
-
-fn ascent() -> Command {
-    Command::cargo_bin("ascent").unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = ascent().args(args).arg("--json").assert().success();
-    serde_json::from_slice(&out.get_output().stdout).unwrap()
-}
 
 #[test]
 fn target_finds_the_reference_pitch_and_writes_the_solved_scenario() {

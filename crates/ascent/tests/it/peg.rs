@@ -2,7 +2,7 @@
 //! under PEG against the minimum-propellant ascent of the same staging (an independent
 //! direct-collocation solution), under knowledge errors, and at two integrator tolerances.
 
-mod common;
+use crate::common;
 
 use ascent::dynamics::State;
 use ascent::guidance::peg::plan::BurnPlan;
@@ -214,7 +214,7 @@ fn an_elliptical_target_needs_peg_on_the_last_stage() {
 /// The Atlas V 531's core and Centaur (no solid boosters), PEG on both stages: a long first
 /// stage (226 s at lift-off T/W 1.15) that PEG flies from 100 s on. The numbers and their
 /// source (PEGAS's Atlas V definition) are in the example file.
-const ATLAS_V_CORE_PEG: &str = include_str!("../../../examples/atlas-v-core-peg.toml");
+const ATLAS_V_CORE_PEG: &str = include_str!("../../../../examples/atlas-v-core-peg.toml");
 
 /// The events the guidance wrote into the log (non-convergence, out of reach, failure).
 fn guidance_notes(flight: &ascent::Flight) -> Vec<String> {
@@ -338,7 +338,7 @@ fn the_seed_law_with_no_steering_to_the_target_fails_by_name() {
     // 5000 km: the target's circular speed (2258.5 m/s) is below the horizontal speed at stage-2
     // ignition, so the seed's time-to-go is negative from the start. The flight once cut
     // stage 2 off at ignition with nothing burned and called it done.
-    let m = to_altitude(include_str!("../../../examples/seed.toml"), 5000.0);
+    let m = to_altitude(include_str!("../../../../examples/seed.toml"), 5000.0);
     let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
     assert_eq!(flight.outcome, Outcome::GuidanceFailed);
     assert!(

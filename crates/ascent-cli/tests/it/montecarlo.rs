@@ -4,14 +4,10 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
+use crate::common::ascent;
 use predicates::prelude::*;
 
-const SEED: &str = include_str!("../../../examples/seed.toml");
-
-fn ascent() -> Command {
-    Command::cargo_bin("ascent").unwrap()
-}
+const SEED: &str = include_str!("../../../../examples/seed.toml");
 
 fn montecarlo(args: &[&str], out: &Path) {
     ascent()

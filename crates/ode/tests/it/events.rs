@@ -1,6 +1,6 @@
 //! Event location on x'' = −x, x(0) = 1 (x = cos t, v = −sin t), and on y' = 1.
 
-mod common;
+use crate::common;
 
 use common::*;
 use ode::{DenseStep, Direction, Event, Method, Stop, integrate};

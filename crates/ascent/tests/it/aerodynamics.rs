@@ -1,7 +1,7 @@
 //! Drag and ambient pressure in the dynamics, against analytic solutions and independent
 //! estimates.
 
-mod common;
+use crate::common;
 
 use common::*;
 
@@ -316,7 +316,7 @@ fn with_drag_the_flight_stops_at_every_atmosphere_jump() {
 fn the_seed_drag_example_flies_at_its_targeted_pitch() {
     // examples/seed-drag.toml is the seed with drag on (S = 20 m², C_D = 1.2) and the pitch-over
     // angle that leaves the most propellant with drag, 4.2417° to 1e-3°.
-    let text = include_str!("../../../examples/seed-drag.toml");
+    let text = include_str!("../../../../examples/seed-drag.toml");
     let mission = Scenario::from_toml(text).unwrap().to_mission().unwrap();
     let bracket = (2f64.to_radians(), 8f64.to_radians());
     let best = ascent::targeting::best_pitch(&mission, bracket).unwrap();

@@ -113,8 +113,8 @@ fn check_case(scenario: &str, reference: &str, agreement: Agreement) -> (f64, f6
 fn atmos_01_dropped_sphere_matches_the_ensemble_mean() {
     // The simulators agree to 0.6 mm here: a fall in J2 gravity on a rotating ellipsoid.
     let (dh, dv) = check_case(
-        include_str!("../../../examples/nesc-atmos-01.toml"),
-        include_str!("data/nesc-atmos-01.csv"),
+        include_str!("../../../../examples/nesc-atmos-01.toml"),
+        include_str!("../data/nesc-atmos-01.csv"),
         Agreement::Mean {
             altitude_m: 0.01,
             speed_m_s: 0.001,
@@ -132,8 +132,8 @@ fn atmos_01_dropped_sphere_matches_the_ensemble_mean() {
 fn atmos_09_ballistic_sphere_with_drag_is_inside_the_simulators_band() {
     // The simulators spread over 1.3 m here (two sit 1.3 m low): inside their band.
     check_case(
-        include_str!("../../../examples/nesc-atmos-09.toml"),
-        include_str!("data/nesc-atmos-09.csv"),
+        include_str!("../../../../examples/nesc-atmos-09.toml"),
+        include_str!("../data/nesc-atmos-09.csv"),
         Agreement::Band {
             altitude_m: 0.1,
             speed_m_s: 0.01,
@@ -147,12 +147,12 @@ fn atmos_09_air_speed_and_dynamic_pressure_are_the_ones_behind_the_drag() {
     // The air co-rotates with the Earth at the sphere (still air): the air speed column is the
     // speed relative to the rotating Earth, inside the six simulators' band at 30 s, and the
     // dynamic pressure column is the q of the drag, |D| = q S C_D (C_D = 0.1, S of the case).
-    let mission = Scenario::from_toml(include_str!("../../../examples/nesc-atmos-09.toml"))
+    let mission = Scenario::from_toml(include_str!("../../../../examples/nesc-atmos-09.toml"))
         .unwrap()
         .to_mission()
         .unwrap();
     let flight = mission.fly(&mission.full_run()).unwrap();
-    let points = ensemble(include_str!("data/nesc-atmos-09.csv"));
+    let points = ensemble(include_str!("../data/nesc-atmos-09.csv"));
     let p30 = points.iter().find(|p| p.t_s == 30.0).unwrap();
     let s30 = flight
         .samples

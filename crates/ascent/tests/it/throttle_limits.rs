@@ -1,7 +1,7 @@
 //! Throttle limits around any law: a g-limited vertical ascent against its closed form, the
 //! seed vehicle within 1.2 g, and a dynamic-pressure limit held exactly.
 
-mod common;
+use crate::common;
 
 use ascent::guidance::{GuidanceLaw, ThrottleLimits, ThrottleMode};
 use ascent::{EventKind, FlyOptions, Outcome, Scenario};

@@ -8,7 +8,7 @@
 use ascent::azimuth::LaunchAzimuth;
 use ascent::{FlyOptions, Outcome, Scenario};
 
-const JEZERO: &str = include_str!("../../../examples/jezero-25deg.toml");
+const JEZERO: &str = include_str!("../../../../examples/jezero-25deg.toml");
 
 #[test]
 fn analytic_azimuth_is_the_rotation_corrected_spherical_triangle() {

@@ -1,7 +1,7 @@
 //! Convergence orders: fixed steps (the order of each pair) and the adaptive driver's
 //! work–precision slope.
 
-mod common;
+use crate::common;
 
 use common::*;
 use ode::{Method, integrate, integrate_fixed};

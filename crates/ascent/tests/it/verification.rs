@@ -1,6 +1,6 @@
 //! Verification of the engine against analytic solutions.
 
-mod common;
+use crate::common;
 
 use common::*;
 

@@ -2,7 +2,7 @@
 //! the draws against the distributions they declare, reproducibility over threads and shards,
 //! the nominal reproduced by zero dispersions, and failed runs recorded with their reasons.
 
-mod common;
+use crate::common;
 
 use ascent::guidance::GuidanceLaw;
 use ascent::mission::EngineFailure;
@@ -14,7 +14,7 @@ use ascent::vehicle::{Stage, Vehicle};
 use ascent::{EventKind, FlyOptions, Mission, Outcome, Scenario};
 use common::{flat_planet, vertical_height};
 
-const SEED: &str = include_str!("../../../examples/seed.toml");
+const SEED: &str = include_str!("../../../../examples/seed.toml");
 
 fn seed_mission() -> Mission {
     Scenario::seed().to_mission().unwrap()

@@ -1,7 +1,7 @@
 //! The linear (and bilinear) tangent law: against the analytic flat-planet optimum, and solved
 //! by targeting on the seed vehicle against PEG and against the minimum-propellant ascent.
 
-mod common;
+use crate::common;
 
 use ascent::guidance::{
     FreeRange, GuidanceLaw, LinearTangentSettings, PegSettings, TangentCoefficients, TangentEpoch,

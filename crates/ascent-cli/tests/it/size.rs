@@ -2,20 +2,7 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
-
-fn ascent() -> Command {
-    Command::cargo_bin("ascent").unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = ascent().args(args).arg("--json").assert().success();
-    serde_json::from_slice(&out.get_output().stdout).unwrap()
-}
-
-fn example(name: &str) -> String {
-    format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"))
-}
+use crate::common::{ascent, example, json};
 
 fn f(v: &serde_json::Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))

@@ -1,0 +1,18 @@
+//! The integration tests of the crate, one module per subject, linked as one test binary
+//! (`cargo test --test it`; one module: `cargo test --test it peg::`).
+
+mod aerodynamics;
+mod bad_input;
+mod common;
+mod j2_coast;
+mod jezero;
+mod linear_tangent;
+mod montecarlo;
+mod nesc_checkcases;
+mod optimal_ascent;
+mod peg;
+mod pitch_table;
+mod seed_pinned;
+mod seed_reference;
+mod throttle_limits;
+mod verification;
