@@ -1,5 +1,11 @@
 //! The vehicle's drag: D = ½ ρ |v_rel|² S C_D(M) against the velocity relative to the air.
 
+use nalgebra::Vector3;
+
+use crate::atmosphere::{AirState, Atmosphere};
+use crate::body::Body;
+use crate::state::State;
+
 /// Why a drag-coefficient table cannot be used.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{0}")]
@@ -106,6 +112,78 @@ pub struct Aerodynamics {
     pub reference_area_m2: f64,
     /// Drag coefficient C_D.
     pub drag_coefficient: DragCoefficient,
+}
+
+/// Drag of the vehicle in an atmosphere.
+#[derive(Clone, Copy, Debug)]
+pub struct Drag<'a> {
+    pub atmosphere: &'a dyn Atmosphere,
+    pub aerodynamics: &'a Aerodynamics,
+}
+
+/// The air around the vehicle: Mach number and drag.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AirLoad {
+    /// |v_rel| / a; `None` where there is no air (zero density).
+    pub mach: Option<f64>,
+    /// Drag force (N, PCI).
+    pub drag: Vector3<f64>,
+}
+
+impl AirLoad {
+    pub const NONE: AirLoad = AirLoad {
+        mach: None,
+        drag: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    /// Mach number and drag at a state, for a vehicle with `aerodynamics` (none: no drag).
+    #[inline]
+    pub fn at(
+        air: &AirState,
+        body: &Body,
+        state: &State,
+        aerodynamics: Option<&Aerodynamics>,
+    ) -> AirLoad {
+        if air.density_kg_m3 == 0.0 {
+            return AirLoad::NONE;
+        }
+        let v_rel = state.v - body.atmosphere_velocity(&state.r);
+        let speed = v_rel.norm();
+        let mach = if air.speed_of_sound_m_s > 0.0 {
+            speed / air.speed_of_sound_m_s
+        } else {
+            0.0
+        };
+        let drag = match aerodynamics {
+            Some(a) => {
+                -0.5 * air.density_kg_m3
+                    * speed
+                    * a.reference_area_m2
+                    * a.drag_coefficient.at(mach)
+                    * v_rel
+            }
+            None => Vector3::zeros(),
+        };
+        AirLoad {
+            mach: Some(mach),
+            drag,
+        }
+    }
+}
+
+impl Drag<'_> {
+    /// Mach number and drag force on a vehicle at `state` around `body`.
+    #[inline]
+    pub fn load(&self, body: &Body, state: &State) -> AirLoad {
+        let air = self.atmosphere.air(body.altitude_m(&state.r));
+        AirLoad::at(&air, body, state, Some(self.aerodynamics))
+    }
+
+    /// Drag force (N, PCI) on a vehicle at `state` around `body`.
+    #[inline]
+    pub fn force(&self, body: &Body, state: &State) -> Vector3<f64> {
+        self.load(body, state).drag
+    }
 }
 
 #[cfg(test)]

@@ -1,4 +1,4 @@
-//! The point-mass state and its equations of motion in the planet-centred inertial frame.
+//! The point-mass equations of motion in the planet-centred inertial frame.
 //!
 //! ```text
 //! dr/dt = v
@@ -14,39 +14,11 @@
 
 use nalgebra::Vector3;
 
-use crate::atmosphere::{AirState, Atmosphere};
+use crate::aerodynamics::Drag;
+use crate::atmosphere::Atmosphere;
 use crate::body::Body;
 use crate::guidance::{FlightContext, Guidance, Steering};
-use crate::vehicle::Aerodynamics;
-
-/// Size of the integrated state vector [r, v, m].
-pub const STATE_DIM: usize = 7;
-
-/// Position (m), velocity (m/s) and mass (kg), PCI frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct State {
-    pub r: Vector3<f64>,
-    pub v: Vector3<f64>,
-    pub m: f64,
-}
-
-impl State {
-    #[inline]
-    pub fn from_vector(y: &[f64; STATE_DIM]) -> State {
-        State {
-            r: Vector3::new(y[0], y[1], y[2]),
-            v: Vector3::new(y[3], y[4], y[5]),
-            m: y[6],
-        }
-    }
-
-    #[inline]
-    pub fn to_vector(&self) -> [f64; STATE_DIM] {
-        [
-            self.r.x, self.r.y, self.r.z, self.v.x, self.v.y, self.v.z, self.m,
-        ]
-    }
-}
+use crate::state::{STATE_DIM, State, derivative_vector};
 
 /// The engines of the burning stage under a guidance law.
 pub struct PoweredFlight<'a> {
@@ -73,78 +45,6 @@ impl PoweredFlight<'_> {
         };
         let force = stage.thrust_at_n(pressure, steering.throttle) * steering.direction;
         (force, steering.throttle * stage.mass_flow_kg_s(), steering)
-    }
-}
-
-/// Drag of the vehicle in an atmosphere.
-#[derive(Clone, Copy, Debug)]
-pub struct Drag<'a> {
-    pub atmosphere: &'a dyn Atmosphere,
-    pub aerodynamics: &'a Aerodynamics,
-}
-
-/// The air around the vehicle: Mach number and drag.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AirLoad {
-    /// |v_rel| / a; `None` where there is no air (zero density).
-    pub mach: Option<f64>,
-    /// Drag force (N, PCI).
-    pub drag: Vector3<f64>,
-}
-
-impl AirLoad {
-    pub const NONE: AirLoad = AirLoad {
-        mach: None,
-        drag: Vector3::new(0.0, 0.0, 0.0),
-    };
-
-    /// Mach number and drag at a state, for a vehicle with `aerodynamics` (none: no drag).
-    #[inline]
-    pub fn at(
-        air: &AirState,
-        body: &Body,
-        state: &State,
-        aerodynamics: Option<&Aerodynamics>,
-    ) -> AirLoad {
-        if air.density_kg_m3 == 0.0 {
-            return AirLoad::NONE;
-        }
-        let v_rel = state.v - body.atmosphere_velocity(&state.r);
-        let speed = v_rel.norm();
-        let mach = if air.speed_of_sound_m_s > 0.0 {
-            speed / air.speed_of_sound_m_s
-        } else {
-            0.0
-        };
-        let drag = match aerodynamics {
-            Some(a) => {
-                -0.5 * air.density_kg_m3
-                    * speed
-                    * a.reference_area_m2
-                    * a.drag_coefficient.at(mach)
-                    * v_rel
-            }
-            None => Vector3::zeros(),
-        };
-        AirLoad {
-            mach: Some(mach),
-            drag,
-        }
-    }
-}
-
-impl Drag<'_> {
-    /// Mach number and drag force on a vehicle at `state` around `body`.
-    #[inline]
-    pub fn load(&self, body: &Body, state: &State) -> AirLoad {
-        let air = self.atmosphere.air(body.altitude_m(&state.r));
-        AirLoad::at(&air, body, state, Some(self.aerodynamics))
-    }
-
-    /// Drag force (N, PCI) on a vehicle at `state` around `body`.
-    #[inline]
-    pub fn force(&self, body: &Body, state: &State) -> Vector3<f64> {
-        self.load(body, state).drag
     }
 }
 
@@ -175,7 +75,7 @@ impl EquationsOfMotion<'_> {
         if let Some(drag) = &self.drag {
             a += drag.force(self.body, state) / state.m;
         }
-        [state.v.x, state.v.y, state.v.z, a.x, a.y, a.z, -mdot]
+        derivative_vector(&state.v, &a, -mdot)
     }
 }
 

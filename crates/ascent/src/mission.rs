@@ -8,10 +8,11 @@
 
 use ode::{Direction, Event, EventFunction, Stop};
 
+use crate::aerodynamics::Drag;
 use crate::atmosphere::{Atmosphere, AtmosphereModel, DensityScaled};
 use crate::azimuth::LaunchAzimuth;
 use crate::body::Body;
-use crate::dynamics::{Drag, EquationsOfMotion, PoweredFlight, STATE_DIM, State};
+use crate::dynamics::{EquationsOfMotion, PoweredFlight};
 use crate::flight::{DeltaVBudget, EventKind, Flight, FlightError, Outcome};
 use crate::guidance::{
     FlightContext, Guidance, GuidanceLaw, LimiterEnvironment, Phase, ThrottleLimited,
@@ -20,6 +21,7 @@ use crate::guidance::{
 use crate::launch::{InitialCondition, LaunchFrame, LaunchSite};
 use crate::orbit::{Orbit, TargetOrbit};
 use crate::recorder::{FlightLog, SegmentRecorder};
+use crate::state::{self, STATE_DIM, State};
 use crate::trajectory::{Observables, Sample};
 use crate::vehicle::Vehicle;
 
@@ -502,7 +504,7 @@ impl<'a> Flyer<'a> {
             // A guidance event that lands on burnout (a steering table's last time equal to
             // the burn time) leaves a state at burnout mass, from which the burnout event could
             // not fire again: it is the burnout.
-            let burnt_out = self.y[6] <= m.vehicle.burnout_mass_kg(k);
+            let burnt_out = state::mass_kg(&self.y) <= m.vehicle.burnout_mass_kg(k);
             let stop = match stop {
                 SegmentStop::Guidance(_) if burnt_out => SegmentStop::Burnout,
                 other => other,
@@ -701,7 +703,7 @@ impl Mission {
                     format!("stage {k} separation"),
                     dropped,
                 );
-                flyer.y[6] = self.vehicle.ignition_mass_kg(k);
+                state::set_mass_kg(&mut flyer.y, self.vehicle.ignition_mass_kg(k));
                 let delay = self.vehicle.stages[k].ignition_delay_s;
                 if delay > 0.0 {
                     let coast = flyer.coast(k + 1, flyer.t + delay, true)?;

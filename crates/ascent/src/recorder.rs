@@ -2,10 +2,12 @@
 //! quadrature, the g-load maximum, and the located maxima of dynamic pressure and, when drag is
 //! on, of drag, Mach number and drag-to-thrust ratio.
 
-use crate::dynamics::{EquationsOfMotion, STATE_DIM, State};
+use crate::dynamics::EquationsOfMotion;
 use crate::flight::{AeroPeaks, DeltaVBudget, EventKind, FlightEvent};
 use crate::guidance::Phase;
-use crate::trajectory::{GAUSS_LEGENDRE_5, Observables, Sample, golden_section_max};
+use crate::numeric::{GAUSS_LEGENDRE_5, golden_section_max};
+use crate::state::{STATE_DIM, State};
+use crate::trajectory::{Observables, Sample};
 
 /// Resolution of the located maximum of dynamic pressure (s).
 const PEAK_TIME_TOLERANCE_S: f64 = 1e-7;

@@ -5,14 +5,15 @@ mod common;
 
 use common::*;
 
-use ascent::aerodynamics::MachTable;
+use ascent::aerodynamics::{Drag, MachTable};
 use ascent::atmosphere::{AirState, Atmosphere, AtmosphereModel, MarsGlenn};
 use ascent::body::Body;
-use ascent::dynamics::{Drag, EquationsOfMotion, PoweredFlight, State};
+use ascent::dynamics::{EquationsOfMotion, PoweredFlight};
 use ascent::guidance::FlightContext;
 use ascent::launch::LaunchFrame;
 use ascent::orbit::TargetOrbit;
 use ascent::propulsion::{EnginePreset, SEED_STANDARD_GRAVITY};
+use ascent::state::State;
 use ascent::vehicle::{Aerodynamics, DragCoefficient, Stage, Vehicle};
 use ascent::{FlyOptions, Mission, Scenario};
 use nalgebra::Vector3;

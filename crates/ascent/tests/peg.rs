@@ -4,11 +4,11 @@
 
 mod common;
 
-use ascent::dynamics::State;
 use ascent::guidance::peg::plan::BurnPlan;
 use ascent::guidance::peg::solver::{self, CutoffTarget, FreeRange};
 use ascent::guidance::{GuidanceLaw, ThrottleLimits};
 use ascent::launch::LaunchFrame;
+use ascent::state::State;
 use ascent::{Outcome, Scenario};
 use common::*;
 use nalgebra::Vector3;

@@ -5,10 +5,11 @@ mod common;
 use common::*;
 
 use ascent::body::Body;
-use ascent::dynamics::{EquationsOfMotion, PoweredFlight, State};
+use ascent::dynamics::{EquationsOfMotion, PoweredFlight};
 use ascent::guidance::{FlightContext, GuidanceLaw, Phase};
 use ascent::launch::LaunchFrame;
 use ascent::orbit::{Orbit, TargetOrbit};
+use ascent::state::State;
 use ascent::vehicle::{Stage, Vehicle};
 use ascent::{EventKind, FlyOptions, Mission, Scenario};
 use nalgebra::Vector3;

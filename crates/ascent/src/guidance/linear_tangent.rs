@@ -21,7 +21,7 @@ use nalgebra::Vector3;
 use ode::Direction;
 
 use super::{FlightContext, Guidance, Phase, Steering, Transition};
-use crate::dynamics::State;
+use crate::state::State;
 
 /// When the steering frame and the clock of the law start.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

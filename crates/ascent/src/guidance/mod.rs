@@ -17,9 +17,9 @@ use ode::Direction;
 use serde::Serialize;
 
 use crate::body::Body;
-use crate::dynamics::State;
 use crate::launch::LaunchFrame;
 use crate::orbit::TargetOrbit;
+use crate::state::State;
 use crate::vehicle::{Stage, Vehicle};
 
 pub use linear_tangent::{LinearTangent, LinearTangentSettings, TangentCoefficients, TangentEpoch};

@@ -18,7 +18,7 @@ use ode::Direction;
 
 use super::seed::downrange_horizontal;
 use super::{FlightContext, Guidance, Phase, Steering, Transition};
-use crate::dynamics::State;
+use crate::state::State;
 
 /// Why a table is not a steering history.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

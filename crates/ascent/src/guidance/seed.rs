@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use ode::Direction;
 
 use super::{FlightContext, Guidance, Phase, Steering, Transition};
-use crate::dynamics::State;
+use crate::state::State;
 
 /// Ground speeds below this are "at rest on the pad": the flight-path angle is taken as 0, as
 /// the seed's code points the vehicle straight up when it has no ground-relative velocity.

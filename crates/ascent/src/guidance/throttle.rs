@@ -33,9 +33,9 @@
 use ode::Direction;
 
 use super::{FlightContext, Guidance, Phase, Steering, Transition};
+use crate::aerodynamics::{Aerodynamics, Drag};
 use crate::atmosphere::{Atmosphere, AtmosphereModel};
-use crate::dynamics::{Drag, State};
-use crate::vehicle::Aerodynamics;
+use crate::state::State;
 
 /// Gain that pulls the dynamic pressure back onto its limit (1/s).
 const Q_HOLD_GAIN_PER_S: f64 = 0.1;

@@ -32,10 +32,10 @@ mod transcription;
 
 use std::sync::Arc;
 
-use crate::dynamics::State;
 use crate::flight::{Flight, FlightError};
 use crate::guidance::{GuidanceLaw, SteeringTable};
 use crate::mission::{FlyOptions, Mission};
+use crate::state::State;
 use transcription::Transcription;
 
 /// The discretisation of the steering and the shooting.

@@ -19,12 +19,13 @@
 use ode::{Direction, Method};
 
 use super::{AscentOptions, OptimizeError};
-use crate::dynamics::{PoweredFlight, STATE_DIM, State};
+use crate::dynamics::PoweredFlight;
 use crate::flight::Flight;
 use crate::guidance::pitch_table::launch_plane_direction;
 use crate::guidance::{FlightContext, Guidance, Phase, Steering, Transition};
 use crate::launch::LaunchFrame;
 use crate::mission::Mission;
+use crate::state::{self, STATE_DIM, State};
 
 /// Scale of the free coast's unknown (s).
 const COAST_SCALE_S: f64 = 1000.0;
@@ -365,7 +366,7 @@ impl<'a> Transcription<'a> {
                 ]
             }
         };
-        y[6] = mass;
+        state::set_mass_kg(&mut y, mass);
         y
     }
 

@@ -4,10 +4,11 @@
 #![allow(dead_code)]
 
 use ascent::body::{Body, GravityModel};
-use ascent::dynamics::{EquationsOfMotion, State};
+use ascent::dynamics::EquationsOfMotion;
 use ascent::guidance::{FlightContext, Guidance, Phase, Steering, Transition};
 use ascent::guidance::{GuidanceLaw, PegSettings};
 use ascent::propulsion::Engine;
+use ascent::state::State;
 use ascent::vehicle::{Stage, Vehicle};
 use ascent::{FlyOptions, Mission, Scenario, Summary};
 use nalgebra::{Matrix2, Vector2, Vector3};

@@ -33,7 +33,7 @@ use ode::Direction;
 
 use super::seed::SeedGravityTurn;
 use super::{FlightContext, Guidance, Phase, Steering, Transition};
-use crate::dynamics::State;
+use crate::state::State;
 use crate::vehicle::Vehicle;
 use plan::BurnPlan;
 pub use solver::{CutoffTarget, FreeRange, PegSolution};

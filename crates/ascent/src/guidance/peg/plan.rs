@@ -210,7 +210,7 @@ mod tests {
         let h = (b - a) / n as f64;
         (0..n)
             .map(|i| {
-                crate::trajectory::GAUSS_LEGENDRE_5
+                crate::numeric::GAUSS_LEGENDRE_5
                     .iter()
                     .map(|(x, w)| w * h * f(a + (i as f64 + x) * h))
                     .sum::<f64>()

@@ -50,7 +50,7 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 
 use super::plan::{BurnPlan, Schedule};
 use crate::body::Body;
-use crate::dynamics::{STATE_DIM, State};
+use crate::state::{self, STATE_DIM, State};
 
 /// Largest step of the predictor's fixed-step DOP853 (s). On the seed case the flown orbit
 /// moves by under a millimetre between 2 s and 40 s steps.
@@ -224,7 +224,7 @@ fn predict(
     let mut t = 0.0;
     for b in &schedule.burns {
         leg(&mut y, t, b.start_s - t, None);
-        y[6] = b.burn.initial_mass_kg;
+        state::set_mass_kg(&mut y, b.burn.initial_mass_kg);
         let thrust = (b.burn.thrust_n, b.burn.exhaust_velocity_m_s);
         leg(&mut y, b.start_s, b.duration_s, Some(thrust));
         t = b.start_s + b.duration_s;
