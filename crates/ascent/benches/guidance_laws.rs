@@ -1,7 +1,7 @@
 //! `cargo bench -p ascent --bench guidance_laws`: one ascent under each of the new laws, lift-off
 //! to SECO at rtol 1e-10, and the targeting of the linear tangent law.
 
-use ascent::tangent_targeting::solve_linear_tangent;
+use ascent::targeting::solve_linear_tangent;
 use ascent::{FlyOptions, Mission, Scenario};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;

@@ -9,7 +9,7 @@ mod common;
 use ascent::guidance::{
     FreeRange, GuidanceLaw, LinearTangentSettings, TangentEpoch, ThrottleLimits,
 };
-use ascent::tangent_targeting::solve_linear_tangent;
+use ascent::targeting::solve_linear_tangent;
 use ascent::{Mission, Scenario, Summary};
 use common::*;
 

@@ -242,7 +242,7 @@ pub enum FlightError {
     },
     #[error(
         "stage {stage} flies `linear_tangent` without coefficients: solve them first \
-         (tangent_targeting::solve_linear_tangent)"
+         (targeting::solve_linear_tangent)"
     )]
     UnsolvedGuidance { stage: usize },
     #[error("stage {stage} ({phase}) reached t = {time_s} s without burnout or cutoff")]

@@ -16,7 +16,6 @@
 
 pub mod aerodynamics;
 pub mod atmosphere;
-pub mod azimuth;
 pub mod body;
 pub mod dynamics;
 pub mod flight;
@@ -34,7 +33,6 @@ pub mod scenario;
 pub mod sizing;
 pub mod state;
 pub mod summary;
-pub mod tangent_targeting;
 pub mod targeting;
 pub mod trajectory;
 pub mod vehicle;

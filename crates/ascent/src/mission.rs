@@ -10,7 +10,6 @@ use ode::{Direction, Event, EventFunction, Stop};
 
 use crate::aerodynamics::Drag;
 use crate::atmosphere::{Atmosphere, AtmosphereModel, DensityScaled};
-use crate::azimuth::LaunchAzimuth;
 use crate::body::Body;
 use crate::dynamics::{EquationsOfMotion, PoweredFlight};
 use crate::flight::{DeltaVBudget, EventKind, Flight, FlightError, Outcome};
@@ -18,7 +17,7 @@ use crate::guidance::{
     FlightContext, Guidance, GuidanceLaw, LimiterEnvironment, Phase, ThrottleLimited,
     ThrottleLimits, ThrottleMode, Transition,
 };
-use crate::launch::{InitialCondition, LaunchFrame, LaunchSite};
+use crate::launch::{InitialCondition, LaunchAzimuth, LaunchFrame, LaunchSite};
 use crate::orbit::{Orbit, TargetOrbit};
 use crate::recorder::{FlightLog, SegmentRecorder};
 use crate::state::{self, STATE_DIM, State};

@@ -2,9 +2,9 @@
 
 use serde::Serialize;
 
-use crate::azimuth::LaunchAzimuth;
 use crate::flight::{AeroPeaks, EventKind, Flight, Outcome};
 use crate::guidance::{GuidanceLaw, Phase};
+use crate::launch::LaunchAzimuth;
 use crate::mission::Mission;
 use crate::trajectory::Sample;
 

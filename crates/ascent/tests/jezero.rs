@@ -5,7 +5,7 @@
 //! here against the formula written out independently; refined on the simulation, the orbit at
 //! cutoff must have the target inclination within 0.05°.
 
-use ascent::azimuth::LaunchAzimuth;
+use ascent::launch::LaunchAzimuth;
 use ascent::{FlyOptions, Outcome, Scenario};
 
 const JEZERO: &str = include_str!("../../../examples/jezero-25deg.toml");

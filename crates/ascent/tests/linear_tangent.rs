@@ -7,7 +7,7 @@ use ascent::guidance::{
     FreeRange, GuidanceLaw, LinearTangentSettings, PegSettings, TangentCoefficients, TangentEpoch,
 };
 use ascent::orbit::TargetOrbit;
-use ascent::tangent_targeting::solve_linear_tangent;
+use ascent::targeting::solve_linear_tangent;
 use ascent::{FlightError, FlyOptions, Mission, Outcome, Scenario};
 use common::*;
 

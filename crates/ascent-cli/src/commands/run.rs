@@ -6,7 +6,7 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressFinish, ProgressStyle};
 
-use ascent::tangent_targeting::solve_linear_tangent;
+use ascent::targeting::solve_linear_tangent;
 
 use crate::args::ScenarioArgs;
 use crate::{Failure, output, text};

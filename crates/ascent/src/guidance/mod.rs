@@ -197,7 +197,7 @@ impl GuidanceLaw {
     }
 
     /// Whether the law still needs its coefficients solved by targeting
-    /// ([`crate::tangent_targeting::solve_linear_tangent`]).
+    /// ([`crate::targeting::solve_linear_tangent`]).
     pub fn needs_targeting(&self) -> bool {
         matches!(self, GuidanceLaw::LinearTangent(s) if s.coefficients.is_none())
     }

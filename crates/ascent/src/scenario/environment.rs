@@ -6,10 +6,9 @@ use serde::{Deserialize, Serialize};
 use super::atmosphere::{AtmosphereTableSpec, ExponentialSpec};
 use super::check::{ScenarioError, check, invalid, positive};
 use crate::atmosphere::{AtmosphereModel, MarsGlenn};
-use crate::azimuth::{self, AzimuthBranch, LaunchAzimuth};
 use crate::body::{self, Body, GravityModel};
 use crate::geodesy::Geodetic;
-use crate::launch::{InitialCondition, LaunchSite};
+use crate::launch::{self, AzimuthBranch, InitialCondition, LaunchAzimuth, LaunchSite};
 use crate::orbit::TargetOrbit;
 
 /// The central body: a preset, optionally with some constants overridden, or all constants.
@@ -356,7 +355,7 @@ impl LaunchSpec {
                 LaunchAzimuth::Given
             }
             (None, Some(inclination)) => {
-                site.azimuth_rad = azimuth::launch_azimuth_rad(
+                site.azimuth_rad = launch::launch_azimuth_rad(
                     body,
                     &site,
                     inclination,

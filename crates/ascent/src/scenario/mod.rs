@@ -6,9 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::azimuth::LaunchAzimuth;
 use crate::guidance::{GuidanceLaw, ThrottleLimits};
-use crate::launch::InitialCondition;
+use crate::launch::{InitialCondition, LaunchAzimuth};
 use crate::mission::Mission;
 
 mod atmosphere;

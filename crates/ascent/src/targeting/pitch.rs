@@ -1,4 +1,5 @@
-//! Targeting on the exact simulation: the stage-1 pitch-over angle that reaches the target
+//! Pitch targeting: vary the pitch-over angle; achieve the target orbit with the most
+//! propellant left. The stage-1 pitch-over angle that reaches the target
 //! orbit with the most propellant left (the largest SECO mass).
 //!
 //! The seed's author found 4.35° "after repeated trial and error". Here a coarse scan of the
@@ -12,12 +13,13 @@
 //! by argmin's `BrentRoot` on the exact simulation, and the constrained best is the better of
 //! the interior optimum and the edges.
 
-use argmin::core::{CostFunction, Executor};
+use argmin::core::Executor;
 use argmin::solver::brent::{BrentOpt, BrentRoot};
 
 use crate::flight::{Flight, FlightError, Outcome};
 use crate::guidance::GuidanceLaw;
-use crate::mission::{FlyOptions, Mission};
+use crate::mission::Mission;
+use crate::targeting::{Goal, Vary};
 
 /// Points of the coarse scan over the bracket.
 const SCAN_POINTS: usize = 24;
@@ -110,32 +112,20 @@ const EDGE_PITCH_TOLERANCE_RAD: f64 = 1e-11;
 
 /// Flies pitch-over angles of one mission, counting the flights.
 struct PitchFlights<'a> {
-    mission: &'a Mission,
+    vary: Vary<'a, f64, TargetingError>,
     constraints: &'a [OrbitConstraint],
-    flights: &'a std::cell::Cell<usize>,
 }
 
 impl PitchFlights<'_> {
     fn fly(&self, pitch_rad: f64) -> Result<Flight, TargetingError> {
-        self.flights.set(self.flights.get() + 1);
-        let m = self
-            .mission
-            .with_pitch(pitch_rad)
-            .ok_or(TargetingError::NoPitchLaw)?;
-        Ok(m.fly(&FlyOptions::SUMMARY_ONLY)?)
-    }
-
-    /// [`PitchFlights::fly`] with the error argmin's solvers carry.
-    fn fly_for_solver(&self, pitch_rad: f64) -> Result<Flight, argmin::core::Error> {
-        self.fly(pitch_rad)
-            .map_err(|e| argmin::core::Error::msg(e.to_string()))
+        self.vary.fly(pitch_rad)
     }
 
     /// The smallest constraint margin (m); +∞ without constraints.
     fn margin_m(&self, flight: &Flight) -> f64 {
         self.constraints
             .iter()
-            .map(|c| c.margin_m(self.mission, flight))
+            .map(|c| c.margin_m(self.vary.mission(), flight))
             .fold(f64::INFINITY, f64::min)
     }
 
@@ -151,7 +141,8 @@ impl PitchFlights<'_> {
     /// The pitch between `a` (feasible) and `b` (in orbit, outside a constraint) where the
     /// smallest margin crosses zero.
     fn edge(&self, a: f64, b: f64) -> Result<f64, TargetingError> {
-        let margin = MarginCost(self);
+        let margin =
+            Goal(|pitch_rad: f64| Ok::<_, TargetingError>(self.margin_m(&self.fly(pitch_rad)?)));
         let solver = BrentRoot::new(a.min(b), a.max(b), EDGE_PITCH_TOLERANCE_RAD);
         let result = Executor::new(margin, solver)
             .configure(|state| state.max_iters(200))
@@ -161,38 +152,6 @@ impl PitchFlights<'_> {
             .state()
             .best_param
             .ok_or_else(|| TargetingError::Solver("no constraint edge".to_string()))
-    }
-}
-
-/// SECO mass as a cost to minimise, with flights that miss the orbit or a constraint
-/// penalised.
-struct SecoMassCost<'a, 'b>(&'b PitchFlights<'a>);
-
-impl CostFunction for SecoMassCost<'_, '_> {
-    type Param = f64;
-    type Output = f64;
-
-    fn cost(&self, pitch_rad: &f64) -> Result<f64, argmin::core::Error> {
-        let flight = self.0.fly_for_solver(*pitch_rad)?;
-        let mass = PitchFlights::seco_mass(&flight);
-        Ok(if self.0.feasible(&flight, 0.0) {
-            -mass
-        } else {
-            MISS_PENALTY_KG - mass
-        })
-    }
-}
-
-/// The smallest constraint margin as a function whose root is a constraint edge.
-struct MarginCost<'a, 'b>(&'b PitchFlights<'a>);
-
-impl CostFunction for MarginCost<'_, '_> {
-    type Param = f64;
-    type Output = f64;
-
-    fn cost(&self, pitch_rad: &f64) -> Result<f64, argmin::core::Error> {
-        let flight = self.0.fly_for_solver(*pitch_rad)?;
-        Ok(self.0.margin_m(&flight))
     }
 }
 
@@ -234,11 +193,11 @@ pub fn best_pitch_subject_to(
         )));
     }
     mission.with_pitch(lo).ok_or(TargetingError::NoPitchLaw)?;
-    let count = std::cell::Cell::new(0);
     let flights = PitchFlights {
-        mission,
+        vary: Vary::new(mission, |m, pitch_rad| {
+            m.with_pitch(pitch_rad).ok_or(TargetingError::NoPitchLaw)
+        }),
         constraints,
-        flights: &count,
     };
     let step = (hi - lo) / (SCAN_POINTS - 1) as f64;
     let pitch = |i: usize| (lo + step * i as f64).min(hi);
@@ -278,7 +237,18 @@ pub fn best_pitch_subject_to(
     let a = below.unwrap_or(pitch(i.saturating_sub(1)));
     let b = above.unwrap_or(pitch(i + 1));
     let solver = BrentOpt::new(a, b).set_tolerance(f64::EPSILON.sqrt(), PITCH_TOLERANCE_RAD);
-    let result = Executor::new(SecoMassCost(&flights), solver)
+    // SECO mass as a cost to minimise, with flights that miss the orbit or a constraint
+    // penalised.
+    let seco_mass_cost = Goal(|pitch_rad: f64| {
+        let flight = flights.fly(pitch_rad)?;
+        let mass = PitchFlights::seco_mass(&flight);
+        Ok::<_, TargetingError>(if flights.feasible(&flight, 0.0) {
+            -mass
+        } else {
+            MISS_PENALTY_KG - mass
+        })
+    });
+    let result = Executor::new(seco_mass_cost, solver)
         .configure(|state| state.max_iters(200))
         .run()
         .map_err(|e| TargetingError::Solver(e.to_string()))?;
@@ -298,14 +268,12 @@ pub fn best_pitch_subject_to(
         }
     }
     let (pitch_rad, flight) = chosen.unwrap_or_else(|| (pitch(i), scan[i].clone()));
-    let solved = mission
-        .with_pitch(pitch_rad)
-        .ok_or(TargetingError::NoPitchLaw)?;
+    let solved = flights.vary.with(pitch_rad)?;
     Ok(PitchSolution {
         pitch_rad,
         mission: solved,
         flight,
-        flights: count.get(),
+        flights: flights.vary.flights(),
         constraint_edges_rad: (below, above),
     })
 }
@@ -313,6 +281,7 @@ pub fn best_pitch_subject_to(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mission::FlyOptions;
     use crate::scenario::Scenario;
 
     #[test]

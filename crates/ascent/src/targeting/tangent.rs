@@ -1,4 +1,4 @@
-//! Targeting of the tangent laws: the coefficients (a, b) of tan χ = (a + b t) / (1 + c t) that
+//! Tangent targeting: vary the coefficients (a, b) of tan χ = (a + b t) / (1 + c t) that
 //! put the vehicle on the circular target orbit, solved on the exact simulation.
 //!
 //! The law cuts off when the semi-major axis reaches the target radius, so two conditions at
@@ -12,7 +12,8 @@ use nalgebra::{Matrix2, Vector2};
 
 use crate::flight::{Flight, FlightError};
 use crate::guidance::{GuidanceLaw, TangentCoefficients};
-use crate::mission::{FlyOptions, Mission};
+use crate::mission::Mission;
+use crate::targeting::Vary;
 
 /// Steering angles of the scan, above the horizontal, at the start and at the end of the
 /// laws' burns (deg).
@@ -75,32 +76,23 @@ impl Mission {
     }
 }
 
-struct Problem<'a> {
-    mission: &'a Mission,
-    flights: usize,
-}
-
-impl Problem<'_> {
-    fn fly(&mut self, c: TangentCoefficients) -> Result<Flight, FlightError> {
-        self.flights += 1;
-        self.mission
-            .with_tangent_coefficients(c)
-            .fly(&FlyOptions::SUMMARY_ONLY)
-    }
-
-    /// (r − r_target in km, ṙ in m/s) at the end of powered flight, or where the flight ended.
-    fn miss(&mut self, c: TangentCoefficients) -> Result<Vector2<f64>, FlightError> {
-        let flight = self.fly(c)?;
+/// (r − r_target in km, ṙ in m/s) at the end of powered flight, or where the flight ended:
+/// the goal the coefficients achieve.
+fn miss_at(
+    vary: &Vary<TangentCoefficients, FlightError>,
+    c: TangentCoefficients,
+) -> Result<Vector2<f64>, FlightError> {
+    let target = vary.mission().target.radius_m(&vary.mission().body);
+    vary.achieved(c, |flight| {
         let end = flight
             .seco
             .as_ref()
             .or(flight.samples.last())
             .map(|s| s.state)
             .expect("a flight records its end");
-        let target = self.mission.target.radius_m(&self.mission.body);
         let r = end.r.norm();
-        Ok(Vector2::new((r - target) / 1e3, end.v.dot(&end.r) / r))
-    }
+        Vector2::new((r - target) / 1e3, end.v.dot(&end.r) / r)
+    })
 }
 
 /// Duration of the burns the tangent laws fly at full thrust (s), to scale the scan.
@@ -119,10 +111,8 @@ pub fn solve_linear_tangent(mission: &Mission) -> Result<TangentSolution, Tangen
     if !mission.needs_targeting() {
         return Err(TangentTargetingError::NothingToSolve);
     }
-    let mut problem = Problem {
-        mission,
-        flights: 0,
-    };
+    let vary: Vary<TangentCoefficients, FlightError> =
+        Vary::new(mission, |m, c| Ok(m.with_tangent_coefficients(c)));
     // The scan: straight lines in tan χ from each start angle to each end angle.
     let burn = tangent_burn_time_s(mission).max(1.0);
     let mut best: Option<(TangentCoefficients, Vector2<f64>)> = None;
@@ -133,7 +123,7 @@ pub fn solve_linear_tangent(mission: &Mission) -> Result<TangentSolution, Tangen
                 a,
                 b_per_s: (end.to_radians().tan() - a) / burn,
             };
-            let miss = problem.miss(c)?;
+            let miss = miss_at(&vary, c)?;
             if best.is_none_or(|(_, m)| miss.norm() < m.norm()) {
                 best = Some((c, miss));
             }
@@ -147,18 +137,18 @@ pub fn solve_linear_tangent(mission: &Mission) -> Result<TangentSolution, Tangen
     };
     for _ in 0..MAX_NEWTON_STEPS {
         if miss.norm() < MISS_TOLERANCE {
-            let mission = mission.with_tangent_coefficients(c);
-            let flight = mission.fly(&FlyOptions::SUMMARY_ONLY)?;
+            let mission = vary.with(c)?;
+            let flight = vary.fly_mission(&mission)?;
             return Ok(TangentSolution {
                 coefficients: c,
                 mission,
                 flight,
-                flights: problem.flights + 1,
+                flights: vary.flights(),
             });
         }
         let x = to_vector(c);
-        let da = problem.miss(from_vector(x + Vector2::new(STEP_A, 0.0)))?;
-        let db = problem.miss(from_vector(x + Vector2::new(0.0, STEP_B_PER_S)))?;
+        let da = miss_at(&vary, from_vector(x + Vector2::new(STEP_A, 0.0)))?;
+        let db = miss_at(&vary, from_vector(x + Vector2::new(0.0, STEP_B_PER_S)))?;
         let jacobian = Matrix2::from_columns(&[(da - miss) / STEP_A, (db - miss) / STEP_B_PER_S]);
         let Some(mut step) = jacobian.lu().solve(&(-miss)) else {
             break;
@@ -166,7 +156,7 @@ pub fn solve_linear_tangent(mission: &Mission) -> Result<TangentSolution, Tangen
         let mut improved = false;
         for _ in 0..MAX_HALVINGS {
             let trial = from_vector(x + step);
-            let m = problem.miss(trial)?;
+            let m = miss_at(&vary, trial)?;
             if m.norm() < miss.norm() {
                 (c, miss) = (trial, m);
                 improved = true;
