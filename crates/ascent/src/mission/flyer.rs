@@ -1,0 +1,261 @@
+//! One flight in progress: the state, what it has recorded, and the integration of one segment
+//! with the events it watches.
+
+use ode::{Direction, Event, EventFunction, Stop};
+
+use super::watch::{AtmosphereLayers, SegmentStop, StateEvent, Watch, reborrow, terminal};
+use super::{EndReason, Mission};
+use crate::dynamics::{EquationsOfMotion, PoweredFlight};
+use crate::flight::{EventKind, FlightError};
+use crate::guidance::Phase;
+use crate::launch::LaunchFrame;
+use crate::recorder::{FlightLog, SegmentRecorder};
+use crate::state::{STATE_DIM, State};
+use crate::trajectory::{Observables, Sample};
+
+/// How a phase of the flight (a powered stage, a coast) ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum SegmentEnd {
+    /// The stage ran out of propellant.
+    Burnout,
+    /// Guidance cut the engines off.
+    Cutoff,
+    Impact,
+    /// A coast reached its end time.
+    Elapsed,
+    /// One of the mission's end conditions was reached.
+    Stopped,
+}
+
+impl SegmentEnd {
+    /// The flight is over: the vehicle hit the surface or an end condition stopped the run.
+    pub(super) fn ends_flight(self) -> bool {
+        matches!(self, SegmentEnd::Impact | SegmentEnd::Stopped)
+    }
+}
+
+/// One flight in progress: where it is and what it has recorded.
+pub(super) struct Flyer<'a> {
+    pub(super) mission: &'a Mission,
+    pub(super) frame: &'a LaunchFrame,
+    pub(super) obs: Observables<'a>,
+    pub(super) record_step_s: Option<f64>,
+    pub(super) integrator: ode::Options,
+    pub(super) log: FlightLog,
+    /// Where the vehicle is among the atmosphere's discontinuities.
+    pub(super) layers: AtmosphereLayers,
+    pub(super) t: f64,
+    pub(super) y: [f64; STATE_DIM],
+    /// Which end condition stopped the run, once one has.
+    pub(super) stopped: Option<EndReason>,
+}
+
+impl<'a> Flyer<'a> {
+    pub(super) fn state(&self) -> State {
+        State::from_vector(&self.y)
+    }
+
+    /// The sample of the current state, labelled with a stage and phase (no steering).
+    pub(super) fn sample_now(&self, stage: usize, phase: Phase) -> Sample {
+        self.obs.sample(self.t, stage, phase, &self.state(), None)
+    }
+
+    /// Logs an event between segments and records its sample as a trajectory row, unless the
+    /// last row already is that instant (the end of a coast to ignition).
+    pub(super) fn mark(&mut self, kind: EventKind, label: String, sample: Sample) {
+        let recorded = self.log.samples.last().is_some_and(|s| {
+            s.time_s == sample.time_s
+                && s.stage == sample.stage
+                && s.phase == sample.phase
+                && s.state == sample.state
+        });
+        if !recorded {
+            self.log.samples.push(sample.clone());
+        }
+        self.log.event(kind, label, sample);
+    }
+
+    /// The equations of one segment, in the flight's air (the model at the mission's density
+    /// scale). `powered` may borrow a context shorter-lived than the flight (a stage after an
+    /// engine-out).
+    pub(super) fn equations<'b>(&self, powered: Option<PoweredFlight<'b>>) -> EquationsOfMotion<'b>
+    where
+        'a: 'b,
+    {
+        let mut eom = self.mission.equations_of_motion(powered);
+        if let Some(drag) = &mut eom.drag {
+            drag.atmosphere = self.obs.atmosphere;
+        }
+        eom
+    }
+
+    /// Integrates one segment from the current state until `t_end` or the first of the
+    /// terminal events: burnout, impact and the end conditions, always watched, and the
+    /// segment's `own` (a guidance law's, an engine failure). The atmosphere's layer
+    /// boundaries are watched too and crossed without ending the segment. Returns what stopped
+    /// it and the sample at the segment's end. Segments before cutoff count in the Δv budget.
+    pub(super) fn segment(
+        &mut self,
+        eom: &EquationsOfMotion,
+        labels: (usize, Phase),
+        t_end: f64,
+        in_budget: bool,
+        own: &[(Watch, Event<'_, STATE_DIM>)],
+    ) -> Result<(SegmentStop, Sample), FlightError> {
+        let (stage, phase) = labels;
+        let vehicle = &self.mission.vehicle;
+        // A vehicle without stages (stage 0) never burns out.
+        let burnout_mass = match stage.checked_sub(1) {
+            Some(k) if k < vehicle.stages.len() => vehicle.burnout_mass_kg(k),
+            _ => 0.0,
+        };
+        let body = &self.mission.body;
+        let conditions = self.mission.end;
+        let burnout = StateEvent(|_, s: &State| s.m - burnout_mass);
+        let impact = StateEvent(|_, s: &State| body.altitude_m(&s.r));
+        let end_altitude = conditions
+            .altitude_m
+            .map(|h| StateEvent(move |_, s: &State| body.altitude_m(&s.r) - h));
+        let t_stop = conditions.time_s.map_or(t_end, |t| t.min(t_end));
+        let mut watched = vec![
+            (Watch::Burnout, terminal(&burnout, Direction::Falling)),
+            (Watch::Impact, terminal(&impact, Direction::Falling)),
+        ];
+        if let Some(f) = &end_altitude {
+            watched.push((Watch::EndAltitude, terminal(f, Direction::Either)));
+        }
+        watched.extend(own.iter().map(|(w, e)| (*w, reborrow(e))));
+        let mut rec = SegmentRecorder::new(
+            &self.obs,
+            eom,
+            labels,
+            (self.record_step_s, in_budget),
+            self.t,
+            &self.y,
+        );
+        let start = rec.sample(self.t, &self.y);
+        // A segment that continues the previous one (same phase, same state) adds no row.
+        let continues = self.log.samples.last().is_some_and(|s| {
+            s.time_s == start.time_s && s.phase == start.phase && s.state == start.state
+        });
+        if !continues {
+            self.log.samples.push(start);
+        }
+        let (solution, watch) = loop {
+            let layers = self.layers.watches();
+            let boundary = |w: Option<Watch>| match w {
+                Some(Watch::AirLayer { boundary_m, .. }) => boundary_m,
+                _ => 0.0,
+            };
+            let (below, above) = (boundary(layers[0]), boundary(layers[1]));
+            let lower = StateEvent(move |_, s: &State| body.altitude_m(&s.r) - below);
+            let upper = StateEvent(move |_, s: &State| body.altitude_m(&s.r) - above);
+            let mut all: Vec<(Watch, Event<STATE_DIM>)> =
+                watched.iter().map(|(w, e)| (*w, reborrow(e))).collect();
+            let functions: [&dyn EventFunction<STATE_DIM>; 2] = [&lower, &upper];
+            for (watch, function) in layers.into_iter().zip(functions) {
+                if let Some(watch @ Watch::AirLayer { direction, .. }) = watch {
+                    all.push((watch, terminal(function, direction)));
+                }
+            }
+            let events: Vec<Event<STATE_DIM>> = all.iter().map(|(_, e)| reborrow(e)).collect();
+            let solution = ode::integrate(
+                eom,
+                self.t,
+                self.y,
+                t_stop,
+                &events,
+                &self.integrator,
+                &mut |step| rec.on_step(step),
+            )
+            .map_err(|source| FlightError::Integration {
+                stage,
+                phase: phase.name(),
+                source,
+            })?;
+            self.integrator.initial_step = Some(solution.next_step);
+            self.t = solution.t;
+            self.y = solution.y;
+            match solution.stop {
+                Stop::Event(i) => match all[i].0 {
+                    // A layer boundary: carry on in the next layer, same segment.
+                    Watch::AirLayer { direction, .. } => {
+                        self.layers.cross(direction);
+                        self.log.stats += solution.stats;
+                        // A row at the crossing, where drag and pressure jump.
+                        rec.push_sample(self.t, &self.y);
+                    }
+                    watch => break (solution, Some(watch)),
+                },
+                Stop::EndTime => break (solution, None),
+            }
+        };
+        self.log.stats += solution.stats;
+        let end = rec.sample(self.t, &self.y);
+        self.log.absorb(rec);
+        self.log.samples.push(end.clone());
+        let stop = match watch {
+            Some(Watch::EndAltitude) => {
+                self.stopped = Some(EndReason::Altitude {
+                    altitude_m: conditions.altitude_m.unwrap_or_default(),
+                });
+                SegmentStop::Watched(Watch::EndAltitude)
+            }
+            Some(watch) => SegmentStop::Watched(watch),
+            None if t_stop < t_end || conditions.time_s == Some(t_end) => {
+                self.stopped = Some(EndReason::Time);
+                SegmentStop::Watched(Watch::EndTime)
+            }
+            None => SegmentStop::Elapsed,
+        };
+        Ok((stop, end))
+    }
+
+    /// Unpowered flight of stage `stage` (1-based) until `t_end` or impact; `in_budget` for a
+    /// coast before cutoff.
+    pub(super) fn coast(
+        &mut self,
+        stage: usize,
+        t_end: f64,
+        in_budget: bool,
+    ) -> Result<SegmentEnd, FlightError> {
+        let eom = self.equations(None);
+        let (stop, end) = self.segment(&eom, (stage, Phase::Coast), t_end, in_budget, &[])?;
+        Ok(match stop {
+            SegmentStop::Watched(Watch::Impact) => {
+                self.log.event(EventKind::Impact, "impact", end);
+                SegmentEnd::Impact
+            }
+            SegmentStop::Watched(Watch::EndAltitude | Watch::EndTime) => SegmentEnd::Stopped,
+            _ => SegmentEnd::Elapsed,
+        })
+    }
+
+    /// Staging before stage `k` (0-based, k ≥ 1): drops the burnt-out stage, coasts to
+    /// ignition if the stage asks for it and lights it. Returns how the coast ended when the
+    /// flight ended during it.
+    pub(super) fn stage(&mut self, k: usize) -> Result<Option<SegmentEnd>, FlightError> {
+        let vehicle = &self.mission.vehicle;
+        let dropped = self.sample_now(k, Phase::Coast);
+        self.mark(
+            EventKind::Separation,
+            format!("stage {k} separation"),
+            dropped,
+        );
+        crate::state::set_mass_kg(&mut self.y, vehicle.ignition_mass_kg(k));
+        let delay = vehicle.stages[k].ignition_delay_s;
+        if delay > 0.0 {
+            let coast = self.coast(k + 1, self.t + delay, true)?;
+            if coast.ends_flight() {
+                return Ok(Some(coast));
+            }
+        }
+        let lit = self.sample_now(k + 1, Phase::Coast);
+        self.mark(
+            EventKind::Ignition,
+            format!("stage {} ignition", k + 1),
+            lit,
+        );
+        Ok(None)
+    }
+}

@@ -1,0 +1,362 @@
+//! The mission and its flight: phases, staging and events, from lift-off to the end of the run.
+//!
+//! A flight is a sequence of segments. Each segment integrates smooth dynamics (one stage, one
+//! guidance mode, or a coast) until the first of its terminal events: stage burnout, impact, or
+//! an event of the guidance law (mode switch, cutoff). Every phase boundary is therefore a
+//! located event and no integration step straddles a discontinuity. Reported figures come from
+//! the state at the event that defines them.
+//!
+//! - `watch`: what a segment watches ([`Watch`](watch) tags every event with its meaning) and
+//!   the atmosphere's layers;
+//! - `flyer`: the flight in progress, one segment's integration, coasts and staging;
+//! - `powered`: a stage's powered flight (engine-failure schedule, phase and throttle log);
+//! - `termination`: how the flight ended, as data, and its outcome and message in words.
+
+mod flyer;
+mod powered;
+mod termination;
+mod watch;
+
+use crate::aerodynamics::Drag;
+use crate::atmosphere::{Atmosphere, AtmosphereModel, DensityScaled};
+use crate::body::Body;
+use crate::dynamics::{EquationsOfMotion, PoweredFlight};
+use crate::flight::{DeltaVBudget, EventKind, Flight, FlightError};
+use crate::guidance::{
+    Guidance, GuidanceLaw, LimiterEnvironment, Phase, ThrottleLimited, ThrottleLimits,
+};
+use crate::launch::{InitialCondition, LaunchAzimuth, LaunchFrame, LaunchSite};
+use crate::orbit::{Orbit, TargetOrbit};
+use crate::recorder::FlightLog;
+use crate::state::State;
+use crate::trajectory::{Observables, Sample};
+use crate::vehicle::Vehicle;
+use flyer::{Flyer, SegmentEnd};
+use termination::{EndReason, Termination};
+use watch::AtmosphereLayers;
+
+/// One engine of a stage shuts down `after_ignition_s` after the stage's ignition and the
+/// others burn on: the stage's thrust and mass flow drop by one engine's. At least one engine
+/// of the stage must remain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EngineFailure {
+    /// The stage (0-based).
+    pub stage: usize,
+    pub after_ignition_s: f64,
+}
+
+/// A validated mission: everything a flight needs, in SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mission {
+    pub name: String,
+    pub body: Body,
+    pub atmosphere: AtmosphereModel,
+    /// Factor on the atmosphere model's density and pressure (1: the model), for a denser or
+    /// thinner day than the model's, as a Monte Carlo campaign disperses it. It acts wherever
+    /// the flight uses the air: drag, ambient pressure and dynamic pressure. Guidance that
+    /// models the air itself (the q limiter) keeps the model's: it is what the vehicle knows,
+    /// not the day's air.
+    pub density_scale: f64,
+    /// Failure cases: engines that shut down in flight (none in a nominal mission).
+    pub engine_failures: Vec<EngineFailure>,
+    pub launch: LaunchSite,
+    /// Whether the launch azimuth was given or solved for the target inclination.
+    pub launch_azimuth: LaunchAzimuth,
+    /// Lift-off from the pad, or a given state.
+    pub initial: InitialCondition,
+    pub target: TargetOrbit,
+    pub vehicle: Vehicle,
+    /// One guidance law per stage, in firing order.
+    pub guidance: Vec<GuidanceLaw>,
+    /// Throttle limits every stage's law flies within.
+    pub throttle_limits: ThrottleLimits,
+    pub integrator: ode::Options,
+    /// Standard gravity for g-loads (m/s²).
+    pub standard_gravity_m_s2: f64,
+    /// Spacing of recorded samples (s).
+    pub output_step_s: f64,
+    /// Mission time to which the flight coasts after cutoff (s).
+    pub coast_until_s: f64,
+    /// Conditions that end the run wherever it is.
+    pub end: EndConditions,
+}
+
+/// Conditions that end a run before its own events do: powered or not, the flight stops at the
+/// first of them (each a located event).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EndConditions {
+    /// Mission time at which the run ends (s).
+    pub time_s: Option<f64>,
+    /// Altitude whose crossing, either way, ends the run (m).
+    pub altitude_m: Option<f64>,
+}
+
+/// What to compute besides the summary.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlyOptions {
+    /// Record samples at this spacing (plus every event); `None` records events only.
+    pub record_step_s: Option<f64>,
+    /// Coast after cutoff until this mission time; `None` stops at cutoff.
+    pub coast_until_s: Option<f64>,
+}
+
+impl FlyOptions {
+    /// Summary and events only, ending at cutoff: the fastest flight.
+    pub const SUMMARY_ONLY: FlyOptions = FlyOptions {
+        record_step_s: None,
+        coast_until_s: None,
+    };
+}
+
+impl Mission {
+    /// The equations of motion of this mission's vehicle: gravity, the given thrust, and drag
+    /// when the vehicle has aerodynamics, in the atmosphere model's air (a flight flies in it
+    /// at the mission's `density_scale`).
+    pub fn equations_of_motion<'a>(
+        &'a self,
+        powered: Option<PoweredFlight<'a>>,
+    ) -> EquationsOfMotion<'a> {
+        EquationsOfMotion {
+            body: &self.body,
+            powered,
+            drag: self.vehicle.aerodynamics.as_ref().map(|aerodynamics| Drag {
+                atmosphere: &self.atmosphere,
+                aerodynamics,
+            }),
+        }
+    }
+
+    /// Whether the air enters the equations of motion: drag is on, or an engine's thrust
+    /// depends on ambient pressure.
+    pub fn air_in_dynamics(&self) -> bool {
+        self.vehicle.aerodynamics.is_some()
+            || self
+                .vehicle
+                .stages
+                .iter()
+                .any(|s| s.engine.feels_ambient_pressure())
+    }
+
+    /// The atmosphere's discontinuity altitudes that the flight must not straddle (m): all of
+    /// them when the air is in the dynamics, none otherwise.
+    pub fn air_boundaries_m(&self) -> Vec<f64> {
+        if self.air_in_dynamics() {
+            self.atmosphere.discontinuities_m()
+        } else {
+            Vec::new()
+        }
+    }
+
+    /// A fresh law for stage `k` (0-based): the scenario's, within the throttle limits.
+    pub fn stage_guidance(&self, k: usize) -> Box<dyn Guidance> {
+        let law = self.guidance[k].build();
+        if self.throttle_limits.is_empty() {
+            return law;
+        }
+        Box::new(ThrottleLimited::new(
+            law,
+            self.throttle_limits,
+            LimiterEnvironment {
+                standard_gravity_m_s2: self.standard_gravity_m_s2,
+                atmosphere: self.atmosphere.clone(),
+                aerodynamics: self.vehicle.aerodynamics.clone(),
+            },
+        ))
+    }
+
+    /// The launch-aligned inertial frame of this mission.
+    pub fn launch_frame(&self) -> LaunchFrame {
+        LaunchFrame::new(&self.body, &self.launch)
+    }
+
+    /// Options that record the whole run as the scenario asks.
+    pub fn full_run(&self) -> FlyOptions {
+        FlyOptions {
+            record_step_s: Some(self.output_step_s),
+            coast_until_s: Some(self.coast_until_s),
+        }
+    }
+
+    /// The state at t = 0: on the pad at rest on the rotating surface, or the given one.
+    pub fn initial_state(&self, frame: &LaunchFrame) -> State {
+        let (r, v) = match self.initial {
+            InitialCondition::Pad => {
+                let r = frame.site_position;
+                (r, self.body.angular_velocity().cross(&r))
+            }
+            InitialCondition::State {
+                position_m,
+                velocity_m_s,
+            } => (position_m, velocity_m_s),
+        };
+        State {
+            r,
+            v,
+            m: self.vehicle.ignition_mass_kg(0),
+        }
+    }
+
+    /// Flies the mission: lift-off, then each stage's powered flight in firing order with
+    /// staging (and any coast to ignition) between them, until guidance cuts off, the last
+    /// stage burns out or the flight ends; then the coast the options ask for.
+    pub fn fly(&self, options: &FlyOptions) -> Result<Flight, FlightError> {
+        if let Some(k) = self.guidance.iter().position(GuidanceLaw::needs_targeting) {
+            return Err(FlightError::UnsolvedGuidance { stage: k + 1 });
+        }
+        let frame = self.launch_frame();
+        let atmosphere = DensityScaled {
+            model: &self.atmosphere,
+            scale: self.density_scale,
+        };
+        let mut flyer = Flyer {
+            mission: self,
+            frame: &frame,
+            obs: Observables {
+                body: &self.body,
+                atmosphere: &atmosphere,
+                launch: &frame,
+                standard_gravity_m_s2: self.standard_gravity_m_s2,
+                aerodynamics: self.vehicle.aerodynamics.as_ref(),
+            },
+            layers: AtmosphereLayers::new(
+                self.air_boundaries_m(),
+                self.body.altitude_m(&frame.site_position),
+            ),
+            record_step_s: options.record_step_s,
+            integrator: self.integrator.clone(),
+            log: FlightLog::default(),
+            t: 0.0,
+            y: self.initial_state(&frame).to_vector(),
+            stopped: None,
+        };
+        let first_stage = flyer.lift_off();
+        let n_stages = self.vehicle.stages.len();
+        let mut end = SegmentEnd::Burnout;
+        let mut last_stage = first_stage;
+        let mut meco: Option<Sample> = None;
+        if n_stages == 0 {
+            // An unpowered vehicle: one coast to the end of the run.
+            let t_end = self.end.time_s.unwrap_or(self.coast_until_s);
+            end = flyer.coast(0, t_end, false)?;
+        }
+        for k in 0..n_stages {
+            if k > 0
+                && let Some(coast) = flyer.stage(k)?
+            {
+                end = coast;
+                break;
+            }
+            last_stage = k + 1;
+            end = flyer.powered_stage(k)?;
+            if k == 0 && !end.ends_flight() {
+                meco = flyer.log.samples.last().cloned();
+            }
+            if end != SegmentEnd::Burnout {
+                break;
+            }
+        }
+        flyer.finish(end, last_stage, meco, options)
+    }
+}
+
+impl Flyer<'_> {
+    /// Logs the start of the flight; returns the first stage (1-based; 0 without stages).
+    fn lift_off(&mut self) -> usize {
+        let (first_stage, first_phase) = match self.mission.guidance.first() {
+            Some(law) => (1, law.build().phase()),
+            None => (0, Phase::Coast),
+        };
+        let start = self.sample_now(first_stage, first_phase);
+        let label = match self.mission.initial {
+            InitialCondition::Pad => "lift-off",
+            InitialCondition::State { .. } => "start (given state)",
+        };
+        self.log.event(EventKind::Liftoff, label, start);
+        first_stage
+    }
+
+    /// The end of powered flight: the orbit at cutoff, the outcome, the coast after cutoff the
+    /// options ask for, and the flight's record.
+    fn finish(
+        mut self,
+        end: SegmentEnd,
+        last_stage: usize,
+        meco: Option<Sample>,
+        options: &FlyOptions,
+    ) -> Result<Flight, FlightError> {
+        let m = self.mission;
+        let n_stages = m.vehicle.stages.len();
+        let cutoff_state = self.state();
+        let orbit = Orbit::from_state(m.body.gm_m3_s2, &cutoff_state.r, &cutoff_state.v);
+        let t_s = self.t;
+        let powered = n_stages > 0 && !end.ends_flight();
+        let seco = powered.then(|| self.sample_now(last_stage, Phase::Coast));
+        let last = self.log.samples.last().cloned();
+        let termination = match (end, &seco, &last) {
+            (SegmentEnd::Cutoff, Some(sample), _) => {
+                let label = termination::cutoff_label(n_stages);
+                self.log.event(EventKind::Cutoff, label, sample.clone());
+                Termination::Cutoff {
+                    t_s,
+                    orbit: &orbit,
+                    equatorial_radius_m: m.body.equatorial_radius_m,
+                }
+            }
+            (SegmentEnd::Burnout, _, _) => Termination::PropellantExhausted {
+                t_s,
+                stage: last_stage,
+                periapsis_altitude_m: orbit.periapsis_radius_m - m.body.equatorial_radius_m,
+            },
+            (SegmentEnd::Stopped | SegmentEnd::Elapsed, _, Some(last)) => {
+                Termination::EndCondition {
+                    t_s,
+                    reason: self.stopped,
+                    stage: if n_stages == 0 { 0 } else { last_stage },
+                    last,
+                }
+            }
+            _ => Termination::Impact {
+                t_s,
+                stage: last_stage,
+                last: last.as_ref(),
+            },
+        };
+        let (outcome, message) = termination.outcome();
+        if let Some(t_end) = options.coast_until_s
+            && matches!(end, SegmentEnd::Cutoff | SegmentEnd::Burnout)
+            && t_end > self.t
+        {
+            self.coast(last_stage, t_end, false)?;
+        }
+        let end_label = termination::end_label(self.stopped);
+        let mut log = self.log;
+        if let Some(last) = log.samples.last().cloned()
+            && log.events.last().map(|e| e.kind) != Some(EventKind::Impact)
+        {
+            log.event(EventKind::End, end_label, last);
+        }
+        if let Some(q) = log.max_q.clone() {
+            log.event(EventKind::MaxDynamicPressure, "max Q", q);
+        }
+        log.events
+            .sort_by(|a, b| a.sample.time_s.total_cmp(&b.sample.time_s));
+        Ok(Flight {
+            outcome,
+            message,
+            events: log.events,
+            samples: log.samples,
+            meco,
+            seco,
+            orbit,
+            budget: DeltaVBudget {
+                rotation_gain_m_s: m.initial_state(self.frame).v.norm(),
+                final_speed_m_s: cutoff_state.v.norm(),
+                ..log.budget
+            },
+            max_g: log.max_g.unwrap_or((0.0, 0.0)),
+            max_q: log.max_q,
+            aero: log.aero,
+            stats: log.stats,
+        })
+    }
+}

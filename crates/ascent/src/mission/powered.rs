@@ -1,0 +1,224 @@
+//! Powered flight of one stage under its guidance law: the engine-failure schedule, the
+//! phase and throttle-mode log, and the loop over the law's segments until burnout, cutoff or
+//! the end of the flight.
+
+use ode::{Direction, Event};
+
+use super::flyer::{Flyer, SegmentEnd};
+use super::termination;
+use super::watch::{SegmentStop, StateEvent, Watch, terminal};
+use super::{EngineFailure, Mission};
+use crate::dynamics::PoweredFlight;
+use crate::flight::{EventKind, FlightError};
+use crate::guidance::{FlightContext, Guidance, Phase, ThrottleMode, Transition};
+use crate::recorder::{FlightLog, SegmentRecorder};
+use crate::state::{self, STATE_DIM, State};
+use crate::trajectory::Sample;
+use crate::vehicle::Vehicle;
+
+/// Powered segments end at burnout long before this (s); it only bounds the integrator call.
+const POWERED_TIME_LIMIT_S: f64 = 1e7;
+
+/// The engine failures of one stage: the mission times at which its engines go out, in order,
+/// and the stack after each. From the n-th failure on, the flight context (and so the dynamics
+/// and the guidance) sees the stage with n engines fewer.
+struct FailureSchedule {
+    times_s: Vec<f64>,
+    /// `degraded[n]`: the vehicle with n + 1 engines of the stage lost.
+    degraded: Vec<Vehicle>,
+}
+
+impl FailureSchedule {
+    /// The schedule of stage `k` (0-based) lit at `ignition_s`.
+    fn new(mission: &Mission, k: usize, ignition_s: f64) -> FailureSchedule {
+        let mut times_s: Vec<f64> = mission
+            .engine_failures
+            .iter()
+            .filter(|f: &&EngineFailure| f.stage == k)
+            .map(|f| ignition_s + f.after_ignition_s)
+            .collect();
+        times_s.sort_by(f64::total_cmp);
+        let degraded = (1..=times_s.len())
+            .map(|lost| mission.vehicle.with_engines_lost(k, lost))
+            .collect();
+        FailureSchedule { times_s, degraded }
+    }
+
+    /// The time of the next failure once `lost` engines are out.
+    fn next_s(&self, lost: usize) -> Option<f64> {
+        self.times_s.get(lost).copied()
+    }
+
+    /// The vehicle once `lost` (≥ 1) engines are out.
+    fn after(&self, lost: usize) -> &Vehicle {
+        &self.degraded[lost - 1]
+    }
+}
+
+/// The law's phase and throttle mode as the timeline last showed them: only changes are
+/// logged (a law within throttle limits starts at its own demand).
+struct ModeLog {
+    phase: Option<Phase>,
+    throttle: Option<ThrottleMode>,
+}
+
+impl ModeLog {
+    fn new(law: &dyn Guidance) -> ModeLog {
+        ModeLog {
+            phase: None,
+            throttle: law.throttle_mode().map(|_| ThrottleMode::Demand),
+        }
+    }
+
+    /// Whether the law's phase or throttle mode differs from the one logged.
+    fn changed(&self, phase: Phase, throttle: Option<ThrottleMode>) -> bool {
+        self.phase != Some(phase) || self.throttle != throttle
+    }
+
+    /// Logs the phase start and the throttle mode of stage `k` (0-based) that changed, at
+    /// `start`.
+    fn log(
+        &mut self,
+        log: &mut FlightLog,
+        k: usize,
+        (phase, throttle): (Phase, Option<ThrottleMode>),
+        start: Sample,
+    ) {
+        if self.phase != Some(phase) {
+            log.event(
+                EventKind::PhaseStart(phase),
+                format!("stage {}: {}", k + 1, phase.name().replace('_', " ")),
+                start.clone(),
+            );
+            self.phase = Some(phase);
+        }
+        if let Some(mode) = throttle.filter(|_| self.throttle != throttle) {
+            log.event(
+                EventKind::Throttle(mode),
+                format!("stage {}: {}", k + 1, mode.label()),
+                start,
+            );
+            self.throttle = throttle;
+        }
+    }
+}
+
+impl Flyer<'_> {
+    /// Powered flight of stage `k` (0-based) under its guidance law until burnout, cutoff or
+    /// impact. Logs the phase changes, an engine-out and the end.
+    pub(super) fn powered_stage(&mut self, k: usize) -> Result<SegmentEnd, FlightError> {
+        let m = self.mission;
+        let failures = FailureSchedule::new(m, k, self.t);
+        let mut lost = 0;
+        let mut ctx = FlightContext {
+            body: &m.body,
+            launch: self.frame,
+            target: &m.target,
+            vehicle: &m.vehicle,
+            stage_index: k,
+            ignition_time_s: self.t,
+        };
+        let mut law = m.stage_guidance(k);
+        let engine_out_label = |ctx: &FlightContext| {
+            let all = m.vehicle.stages[k].engine_count;
+            let left = ctx.stage().engine_count;
+            format!("stage {}: engine out ({left} of {all} burning)", k + 1)
+        };
+        // Failures at ignition: the stage lights without those engines.
+        while failures.next_s(lost).is_some_and(|t| t <= self.t) {
+            lost += 1;
+            ctx.vehicle = failures.after(lost);
+            let at = self.sample_now(k + 1, law.phase());
+            self.log
+                .event(EventKind::EngineOut, engine_out_label(&ctx), at);
+        }
+        let mut transition = law.start(self.t, &self.state(), &ctx);
+        let mut modes = ModeLog::new(law.as_ref());
+        loop {
+            let phase = law.phase();
+            if transition == Transition::Cutoff {
+                return Ok(SegmentEnd::Cutoff);
+            }
+            let (stop, end) = {
+                let law_ref: &dyn Guidance = law.as_ref();
+                let eom = self.equations(Some(PoweredFlight {
+                    guidance: law_ref,
+                    ctx,
+                    ambient: self.obs.atmosphere,
+                }));
+                let throttle = law_ref.throttle_mode();
+                if modes.changed(phase, throttle) {
+                    let start = SegmentRecorder::new(
+                        &self.obs,
+                        &eom,
+                        (k + 1, phase),
+                        (None, false),
+                        self.t,
+                        &self.y,
+                    )
+                    .sample(self.t, &self.y);
+                    modes.log(&mut self.log, k, (phase, throttle), start);
+                }
+                let functions: Vec<_> = (0..law_ref.events().len())
+                    .map(|i| StateEvent(move |t, s: &State| law_ref.event_value(i, t, s, &ctx)))
+                    .collect();
+                let mut events: Vec<(Watch, Event<STATE_DIM>)> = functions
+                    .iter()
+                    .zip(law_ref.events())
+                    .enumerate()
+                    .map(|(i, (f, direction))| (Watch::Guidance(i), terminal(f, direction)))
+                    .collect();
+                let engine_out = failures
+                    .next_s(lost)
+                    .map(|t_out| StateEvent(move |t, _: &State| t - t_out));
+                if let Some(function) = &engine_out {
+                    events.push((Watch::EngineOut, terminal(function, Direction::Rising)));
+                }
+                let t_end = self.t + POWERED_TIME_LIMIT_S;
+                self.segment(&eom, (k + 1, phase), t_end, true, &events)?
+            };
+            // A guidance event that lands on burnout (a steering table's last time equal to
+            // the burn time) leaves a state at burnout mass, from which the burnout event could
+            // not fire again: it is the burnout.
+            let burnt_out = state::mass_kg(&self.y) <= m.vehicle.burnout_mass_kg(k);
+            let watch = match stop {
+                SegmentStop::Watched(Watch::Guidance(_)) if burnt_out => Watch::Burnout,
+                SegmentStop::Watched(watch) => watch,
+                SegmentStop::Elapsed => {
+                    return Err(FlightError::NoEnd {
+                        stage: k + 1,
+                        phase: phase.name(),
+                        time_s: self.t,
+                    });
+                }
+            };
+            match watch {
+                Watch::Burnout => {
+                    let label = termination::burnout_label(k, m.vehicle.stages.len());
+                    self.log.event(EventKind::Burnout, label, end);
+                    return Ok(SegmentEnd::Burnout);
+                }
+                Watch::Impact => {
+                    self.log.event(EventKind::Impact, "impact", end);
+                    return Ok(SegmentEnd::Impact);
+                }
+                Watch::EndAltitude | Watch::EndTime => return Ok(SegmentEnd::Stopped),
+                Watch::EngineOut => {
+                    lost += 1;
+                    ctx.vehicle = failures.after(lost);
+                    self.log
+                        .event(EventKind::EngineOut, engine_out_label(&ctx), end);
+                }
+                Watch::Guidance(i) => {
+                    let state = self.state();
+                    transition = law.on_event(i, self.t, &state, &ctx);
+                    if transition == Transition::Continue {
+                        transition = law.start(self.t, &state, &ctx);
+                    }
+                }
+                // A layer crossing never ends a segment (it continues in the next layer).
+                Watch::AirLayer { .. } => {}
+            }
+        }
+    }
+}
