@@ -231,9 +231,21 @@ impl Flight {
     }
 }
 
+/// Why a mission cannot fly: the field and the reason.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("invalid mission: `{field}` {reason}")]
+pub struct MissionError {
+    /// The mission's field, as a path (`vehicle.stages[1].dry_mass_kg`).
+    pub field: String,
+    pub reason: String,
+}
+
 /// A flight that could not be computed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum FlightError {
+    /// The mission cannot fly as built (see [`crate::mission::Mission::validate`]).
+    #[error(transparent)]
+    InvalidMission(#[from] MissionError),
     #[error("integration failed in stage {stage} ({phase}): {source}")]
     Integration {
         stage: usize,

@@ -15,7 +15,10 @@
 mod flyer;
 mod powered;
 mod termination;
+mod validate;
 mod watch;
+
+pub use crate::flight::MissionError;
 
 use crate::aerodynamics::Drag;
 use crate::atmosphere::{Atmosphere, AtmosphereModel, DensityScaled};
@@ -200,6 +203,7 @@ impl Mission {
     /// staging (and any coast to ignition) between them, until guidance cuts off, the last
     /// stage burns out or the flight ends; then the coast the options ask for.
     pub fn fly(&self, options: &FlyOptions) -> Result<Flight, FlightError> {
+        self.validate()?;
         if let Some(k) = self.guidance.iter().position(GuidanceLaw::needs_targeting) {
             return Err(FlightError::UnsolvedGuidance { stage: k + 1 });
         }

@@ -1,0 +1,212 @@
+//! The checks a mission passes before it flies, so that a mission built by hand (not from a
+//! scenario, which checks its keys itself) cannot make the flight panic or integrate NaN.
+
+use super::Mission;
+use crate::flight::MissionError;
+
+fn error(field: impl Into<String>, reason: impl Into<String>) -> MissionError {
+    MissionError {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+/// `value` finite and at least `min` (or above it, when `strict`).
+fn at_least(
+    field: impl Into<String>,
+    value: f64,
+    min: f64,
+    strict: bool,
+) -> Result<(), MissionError> {
+    let ok = value.is_finite() && if strict { value > min } else { value >= min };
+    if ok {
+        Ok(())
+    } else {
+        let relation = if strict { ">" } else { ">=" };
+        Err(error(
+            field,
+            format!("must be finite and {relation} {min}, got {value}"),
+        ))
+    }
+}
+
+impl Mission {
+    /// Checks what the flight relies on: one guidance law per stage, finite positive masses
+    /// and engine figures, engine failures on existing stages with an engine left, finite
+    /// positive run settings and a finite initial state. [`Mission::fly`] calls it first.
+    pub fn validate(&self) -> Result<(), MissionError> {
+        let stages = &self.vehicle.stages;
+        if self.guidance.len() != stages.len() {
+            return Err(error(
+                "guidance",
+                format!(
+                    "needs one law per stage: {} law(s) for {} stage(s)",
+                    self.guidance.len(),
+                    stages.len()
+                ),
+            ));
+        }
+        at_least(
+            "vehicle.payload_mass_kg",
+            self.vehicle.payload_mass_kg,
+            0.0,
+            false,
+        )?;
+        for (k, stage) in stages.iter().enumerate() {
+            let field = |name: &str| format!("vehicle.stages[{k}].{name}");
+            at_least(field("dry_mass_kg"), stage.dry_mass_kg, 0.0, false)?;
+            at_least(
+                field("propellant_mass_kg"),
+                stage.propellant_mass_kg,
+                0.0,
+                false,
+            )?;
+            at_least(
+                field("ignition_delay_s"),
+                stage.ignition_delay_s,
+                0.0,
+                false,
+            )?;
+            at_least(field("engine.thrust_n"), stage.engine.thrust_n, 0.0, false)?;
+            at_least(field("engine.isp_s"), stage.engine.isp_s, 0.0, true)?;
+            at_least(
+                field("engine.standard_gravity_m_s2"),
+                stage.engine.standard_gravity_m_s2,
+                0.0,
+                true,
+            )?;
+            at_least(
+                field("engine.nozzle_exit_area_m2"),
+                stage.engine.nozzle_exit_area_m2,
+                0.0,
+                false,
+            )?;
+            let min = stage.engine.min_throttle;
+            if !(min > 0.0 && min <= 1.0) {
+                return Err(error(
+                    field("engine.min_throttle"),
+                    format!("must be in (0, 1], got {min}"),
+                ));
+            }
+            if stage.engine_count == 0 {
+                return Err(error(field("engine_count"), "must be at least 1"));
+            }
+            if self.vehicle.ignition_mass_kg(k) <= 0.0 {
+                return Err(error(
+                    field("dry_mass_kg"),
+                    "the stack at ignition has no mass",
+                ));
+            }
+        }
+        for (i, failure) in self.engine_failures.iter().enumerate() {
+            let field = |name: &str| format!("engine_failures[{i}].{name}");
+            let Some(stage) = stages.get(failure.stage) else {
+                return Err(error(
+                    field("stage"),
+                    format!(
+                        "is {} but the vehicle has {} stage(s) (0-based)",
+                        failure.stage,
+                        stages.len()
+                    ),
+                ));
+            };
+            at_least(
+                field("after_ignition_s"),
+                failure.after_ignition_s,
+                0.0,
+                false,
+            )?;
+            let lost = self
+                .engine_failures
+                .iter()
+                .filter(|f| f.stage == failure.stage)
+                .count();
+            if lost >= stage.engine_count as usize {
+                return Err(error(
+                    field("stage"),
+                    format!(
+                        "{lost} engine failure(s) on stage {} of {} engine(s): at least one must remain",
+                        failure.stage, stage.engine_count
+                    ),
+                ));
+            }
+        }
+        at_least("density_scale", self.density_scale, 0.0, false)?;
+        at_least(
+            "standard_gravity_m_s2",
+            self.standard_gravity_m_s2,
+            0.0,
+            true,
+        )?;
+        at_least("output_step_s", self.output_step_s, 0.0, true)?;
+        if self.coast_until_s.is_nan() {
+            return Err(error("coast_until_s", "must not be NaN"));
+        }
+        if let Some(t) = self.end.time_s {
+            at_least("end.time_s", t, 0.0, false)?;
+        }
+        if let Some(h) = self.end.altitude_m
+            && !h.is_finite()
+        {
+            return Err(error("end.altitude_m", format!("must be finite, got {h}")));
+        }
+        if let super::InitialCondition::State {
+            position_m,
+            velocity_m_s,
+        } = &self.initial
+            && !(position_m.iter().all(|x| x.is_finite())
+                && velocity_m_s.iter().all(|x| x.is_finite()))
+        {
+            return Err(error("initial", "the given state must be finite"));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::flight::FlightError;
+    use crate::mission::{EngineFailure, FlyOptions};
+    use crate::scenario::Scenario;
+
+    #[test]
+    fn a_hand_built_mission_that_cannot_fly_is_refused_by_field() {
+        let seed = Scenario::seed().to_mission().unwrap();
+        assert_eq!(seed.validate(), Ok(()));
+
+        let mut fewer_laws = seed.clone();
+        fewer_laws.guidance.pop();
+        let e = fewer_laws.fly(&FlyOptions::SUMMARY_ONLY).unwrap_err();
+        assert!(
+            matches!(&e, FlightError::InvalidMission(m) if m.field == "guidance"),
+            "{e}"
+        );
+
+        let mut no_stage = seed.clone();
+        no_stage.engine_failures.push(EngineFailure {
+            stage: 2,
+            after_ignition_s: 10.0,
+        });
+        let e = no_stage.validate().unwrap_err();
+        assert_eq!(e.field, "engine_failures[0].stage");
+
+        let mut nan_mass = seed.clone();
+        nan_mass.vehicle.stages[1].dry_mass_kg = f64::NAN;
+        let e = nan_mass.validate().unwrap_err();
+        assert_eq!(e.field, "vehicle.stages[1].dry_mass_kg");
+        assert!(nan_mass.fly(&FlyOptions::SUMMARY_ONLY).is_err());
+
+        let mut all_out = seed.clone();
+        let engines = all_out.vehicle.stages[0].engine_count;
+        for _ in 0..engines {
+            all_out.engine_failures.push(EngineFailure {
+                stage: 0,
+                after_ignition_s: 1.0,
+            });
+        }
+        assert_eq!(
+            all_out.validate().unwrap_err().field,
+            "engine_failures[0].stage"
+        );
+    }
+}
