@@ -17,6 +17,9 @@ pub enum Outcome {
     /// The run reached one of its end conditions (a time or an altitude) first; an unpowered
     /// vehicle that has not hit the ground ends so.
     EndCondition,
+    /// The first stage's thrust on the pad does not exceed the vehicle's weight: the flight
+    /// ends at t = 0 on the ground.
+    NoLiftoff,
 }
 
 impl Outcome {
@@ -26,6 +29,7 @@ impl Outcome {
             Outcome::PropellantExhausted => "propellant_exhausted",
             Outcome::Impact => "impact",
             Outcome::EndCondition => "end_condition",
+            Outcome::NoLiftoff => "no_liftoff",
         }
     }
 }

@@ -14,8 +14,14 @@ use crate::state::{STATE_DIM, State};
 use crate::trajectory::{Observables, Sample};
 
 /// How a phase of the flight (a powered stage, a coast) ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum SegmentEnd {
+    /// The first stage's full thrust on the pad does not exceed the vehicle's weight there
+    /// (N): the vehicle never leaves the ground.
+    NoLiftoff {
+        thrust_n: f64,
+        weight_n: f64,
+    },
     /// The stage ran out of propellant.
     Burnout,
     /// Guidance cut the engines off.
@@ -30,7 +36,10 @@ pub(super) enum SegmentEnd {
 impl SegmentEnd {
     /// The flight is over: the vehicle hit the surface or an end condition stopped the run.
     pub(super) fn ends_flight(self) -> bool {
-        matches!(self, SegmentEnd::Impact | SegmentEnd::Stopped)
+        matches!(
+            self,
+            SegmentEnd::Impact | SegmentEnd::Stopped | SegmentEnd::NoLiftoff { .. }
+        )
     }
 }
 
@@ -134,12 +143,21 @@ impl<'a> Flyer<'a> {
             &self.y,
         );
         let start = rec.sample(self.t, &self.y);
+        let start_sample = start.clone();
         // A segment that continues the previous one (same phase, same state) adds no row.
         let continues = self.log.samples.last().is_some_and(|s| {
             s.time_s == start.time_s && s.phase == start.phase && s.state == start.state
         });
         if !continues {
             self.log.samples.push(start);
+        }
+        // The surface is a located event in every phase. A falling crossing fires only from a
+        // positive altitude, so a segment that starts on (or a rounding error below) the
+        // surface going down has already impacted: it ends where it starts.
+        if self.descending_on_surface() {
+            self.log.absorb(rec);
+            let end = self.log.samples.last().cloned().unwrap_or(start_sample);
+            return Ok((SegmentStop::Watched(Watch::Impact), end));
         }
         let (solution, watch) = loop {
             let layers = self.layers.watches();
@@ -209,6 +227,19 @@ impl<'a> Flyer<'a> {
             None => SegmentStop::Elapsed,
         };
         Ok((stop, end))
+    }
+
+    /// Whether the vehicle is on or below the surface (altitude ≤ 0) with its altitude
+    /// decreasing. The altitude is a function of the inertial position alone (the reference
+    /// ellipsoid is symmetric about the spin axis), so its rate is ∇h · v; it is read as the
+    /// change of h over a millisecond of straight-line motion, which is zero to rounding for a
+    /// vehicle at rest on the rotating pad.
+    fn descending_on_surface(&self) -> bool {
+        let body = &self.mission.body;
+        let s = self.state();
+        let h = body.altitude_m(&s.r);
+        const DT_S: f64 = 1e-3;
+        h <= 0.0 && body.altitude_m(&(s.r + s.v * DT_S)) < h
     }
 
     /// Unpowered flight of stage `stage` (1-based) until `t_end` or impact; `in_budget` for a

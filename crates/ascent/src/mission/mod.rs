@@ -297,6 +297,9 @@ impl Flyer<'_> {
         let seco = powered.then(|| self.sample_now(last_stage, Phase::Coast));
         let last = self.log.samples.last().cloned();
         let termination = match (end, &seco, &last) {
+            (SegmentEnd::NoLiftoff { thrust_n, weight_n }, _, _) => {
+                Termination::NoLiftoff { thrust_n, weight_n }
+            }
             (SegmentEnd::Cutoff, Some(sample), _) => {
                 let label = termination::cutoff_label(n_stages);
                 self.log.event(EventKind::Cutoff, label, sample.clone());

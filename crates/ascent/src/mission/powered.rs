@@ -11,6 +11,7 @@ use super::{EngineFailure, Mission};
 use crate::dynamics::PoweredFlight;
 use crate::flight::{EventKind, FlightError};
 use crate::guidance::{FlightContext, Guidance, Phase, ThrottleMode, Transition};
+use crate::launch::InitialCondition;
 use crate::recorder::{FlightLog, SegmentRecorder};
 use crate::state::{self, STATE_DIM, State};
 use crate::trajectory::Sample;
@@ -104,6 +105,23 @@ impl ModeLog {
 }
 
 impl Flyer<'_> {
+    /// The burning stage's full thrust at the pad's ambient pressure and the vehicle's weight
+    /// on the rotating pad (N): m |g − ω × (ω × r)|, gravity less the centripetal
+    /// acceleration the ground already gives it.
+    fn pad_thrust_and_weight(&self, ctx: &FlightContext) -> (f64, f64) {
+        let stage = ctx.stage();
+        let s = self.state();
+        let body = &self.mission.body;
+        let pressure = if stage.engine.feels_ambient_pressure() {
+            self.obs.atmosphere.air(body.altitude_m(&s.r)).pressure_pa
+        } else {
+            0.0
+        };
+        let omega = body.angular_velocity();
+        let apparent = body.gravity(&s.r) - omega.cross(&omega.cross(&s.r));
+        (stage.thrust_at_n(pressure, 1.0), s.m * apparent.norm())
+    }
+
     /// Powered flight of stage `k` (0-based) under its guidance law until burnout, cutoff or
     /// impact. Logs the phase changes, an engine-out and the end.
     pub(super) fn powered_stage(&mut self, k: usize) -> Result<SegmentEnd, FlightError> {
@@ -131,6 +149,15 @@ impl Flyer<'_> {
             let at = self.sample_now(k + 1, law.phase());
             self.log
                 .event(EventKind::EngineOut, engine_out_label(&ctx), at);
+        }
+        if k == 0 && self.t == 0.0 && m.initial == InitialCondition::Pad {
+            let (thrust_n, weight_n) = self.pad_thrust_and_weight(&ctx);
+            if thrust_n <= weight_n {
+                // The flight's one row: the vehicle on the pad.
+                let pad = self.sample_now(k + 1, law.phase());
+                self.log.samples.push(pad);
+                return Ok(SegmentEnd::NoLiftoff { thrust_n, weight_n });
+            }
         }
         let mut transition = law.start(self.t, &self.state(), &ctx);
         let mut modes = ModeLog::new(law.as_ref());

@@ -29,6 +29,8 @@ impl EndReason {
 /// needs. `t_s` is the mission time of the end.
 #[derive(Clone, Debug)]
 pub(super) enum Termination<'a> {
+    /// The first stage's full thrust on the pad does not exceed the weight (N).
+    NoLiftoff { thrust_n: f64, weight_n: f64 },
     /// Guidance cut the engines off, on `orbit` (radii above `equatorial_radius_m`).
     Cutoff {
         t_s: f64,
@@ -61,6 +63,14 @@ impl Termination<'_> {
     /// The flight's outcome and the sentence that reports it.
     pub(super) fn outcome(&self) -> (Outcome, String) {
         match *self {
+            Termination::NoLiftoff { thrust_n, weight_n } => (
+                Outcome::NoLiftoff,
+                format!(
+                    "no lift-off: stage 1 full thrust {thrust_n:.1} N on the pad does not exceed \
+                     the vehicle's weight {weight_n:.1} N (thrust-to-weight {:.4})",
+                    thrust_n / weight_n
+                ),
+            ),
             Termination::Cutoff {
                 t_s: t,
                 orbit,

@@ -46,10 +46,11 @@ pub enum RunOutcome {
 
 impl RunOutcome {
     /// Every outcome, in the order reports list them.
-    pub const ALL: [RunOutcome; 6] = [
+    pub const ALL: [RunOutcome; 7] = [
         RunOutcome::Flight(Outcome::Orbit),
         RunOutcome::Flight(Outcome::PropellantExhausted),
         RunOutcome::Flight(Outcome::Impact),
+        RunOutcome::Flight(Outcome::NoLiftoff),
         RunOutcome::StepLimit,
         RunOutcome::IntegrationError,
         RunOutcome::InvalidInputs,
