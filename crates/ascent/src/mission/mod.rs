@@ -6,7 +6,7 @@
 //! located event and no integration step straddles a discontinuity. Reported figures come from
 //! the state at the event that defines them.
 //!
-//! - `watch`: what a segment watches ([`Watch`](watch) tags every event with its meaning) and
+//! - `watch`: what a segment watches (`Watch` tags every event with its meaning) and
 //!   the atmosphere's layers;
 //! - `flyer`: the flight in progress, one segment's integration, coasts and staging;
 //! - `powered`: a stage's powered flight (engine-failure schedule, phase and throttle log);
