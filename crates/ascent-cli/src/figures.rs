@@ -200,7 +200,7 @@ pub fn run_figures(mission: &Mission, flight: &Flight) -> Vec<RunFigure> {
         g_load(&data),
         dynamic_pressure(&data, "altitude", "Altitude (km)", |s| km(s.altitude_m)),
         dynamic_pressure(&data, "time", "Time (s)", |s| s.time_s),
-        atmosphere(&mission.atmosphere),
+        atmosphere(&mission.environment.atmosphere),
         steering_angles(&data),
         mass(&data),
         speed(&data),
@@ -267,8 +267,12 @@ fn inertial_chart(d: &RunData, samples: &[Sample], with_callouts: bool) -> Chart
         let r = frame.to_launch(&s.state.r);
         (km(r.x), km(r.y))
     };
-    let radius = km(d.mission.body.equatorial_radius_m);
-    let target = km(d.mission.target.radius_m(&d.mission.body));
+    let radius = km(d.mission.environment.body.equatorial_radius_m);
+    let target = km(d
+        .mission
+        .guidance
+        .target
+        .radius_m(&d.mission.environment.body));
     let mut chart = Chart::new(
         "x, downrange at lift-off (km)",
         "y, up through the pad (km)",
@@ -322,8 +326,12 @@ fn trajectory_inertial_ascent(d: &RunData) -> Figure {
             (km(r.x), km(r.y))
         })
         .collect();
-    let target = km(d.mission.target.radius_m(&d.mission.body));
-    let radius = km(d.mission.body.equatorial_radius_m);
+    let target = km(d
+        .mission
+        .guidance
+        .target
+        .radius_m(&d.mission.environment.body));
+    let radius = km(d.mission.environment.body.equatorial_radius_m);
     let (x_min, x_max) = xy
         .iter()
         .fold((0.0_f64, 0.0_f64), |a, p| (a.0.min(p.0), a.1.max(p.0)));
@@ -547,7 +555,11 @@ fn mass(d: &RunData) -> Figure {
 
 fn speed(d: &RunData) -> Figure {
     let f = |s: &Sample| (s.time_s, s.inertial_speed_m_s);
-    let required = d.mission.target.speed_m_s(&d.mission.body);
+    let required = d
+        .mission
+        .guidance
+        .target
+        .speed_m_s(&d.mission.environment.body);
     let mut chart = Chart::new("Time (s)", "Speed (m/s)")
         .x_range(AxisRange::Fixed(0.0, d.ascent_end_s))
         .y_range(AxisRange::FromZero)

@@ -105,7 +105,7 @@ fn altitude_downrange_marks_meco_and_seco_at_their_states() {
     close(meco.y, 133.109, 5e-4, "MECO altitude vs reference");
     // Downrange by the seed's own formula, R (θ − ω t), θ = atan2(x, y) in its frame.
     let frame = run.mission.launch_frame();
-    let body = &run.mission.body;
+    let body = &run.mission.environment.body;
     let seed_downrange_km = |s: &ascent::trajectory::Sample| {
         let r = frame.to_launch(&s.state.r);
         body.equatorial_radius_m * (r.x.atan2(r.y) - body.rotation_rate_rad_s * s.time_s) / 1e3
@@ -137,7 +137,7 @@ fn inertial_trajectory_coasts_between_periapsis_and_apoapsis_for_the_whole_run()
     let run = seed_run();
     let c = chart(&run, "trajectory_inertial");
     assert!(c.equal_aspect);
-    let radius_km = run.mission.body.equatorial_radius_m / 1e3;
+    let radius_km = run.mission.environment.body.equatorial_radius_m / 1e3;
     assert_eq!(c.discs[0].radius, radius_km);
     // The coast after SECO (to 6500 s, one sample a second) stays on the osculating orbit of
     // SECO: every radius within [r_p, r_a] (Kepler; 1 m for the integration and the km text).

@@ -52,7 +52,7 @@ fn main() {
         coefficients: None,
         c_per_s: 0.0,
     });
-    both.guidance = vec![from_liftoff.clone(), from_liftoff];
+    both.guidance.laws = vec![from_liftoff.clone(), from_liftoff];
     row(
         "one linear tangent from lift-off, both stages",
         &targeted(&both),
@@ -60,7 +60,7 @@ fn main() {
     );
     row("PEG, both stages (`seed-peg.toml`)", &fly(&peg), opt);
     let mut upfg = peg.clone();
-    for law in &mut upfg.guidance {
+    for law in &mut upfg.guidance.laws {
         if let GuidanceLaw::Peg(s) = law {
             s.free_range = FreeRange::Upfg;
         }
@@ -79,7 +79,7 @@ fn main() {
     );
     let mut peg_g = peg.clone();
     peg_g.vehicle.stages[0].engine.min_throttle = 0.5;
-    peg_g.throttle_limits = g_limited.throttle_limits;
+    peg_g.guidance.throttle_limits = g_limited.guidance.throttle_limits;
     row("PEG within 1.2 g", &fly(&peg_g), opt);
 
     println!();
@@ -103,10 +103,10 @@ fn main() {
     println!();
     // PEG on stage 2 alone, after the seed's stage 1.
     let mut stage_2 = seed.clone();
-    let GuidanceLaw::Peg(settings) = &peg.guidance[1] else {
+    let GuidanceLaw::Peg(settings) = &peg.guidance.laws[1] else {
         unreachable!("seed-peg flies PEG on stage 2")
     };
-    stage_2.guidance[1] = GuidanceLaw::Peg(settings.clone());
+    stage_2.guidance.laws[1] = GuidanceLaw::Peg(settings.clone());
     println!(
         "seed stage 1, PEG stage 2: Δv {:.3} m/s",
         fly(&stage_2).delta_v_m_s
@@ -154,11 +154,11 @@ fn main() {
         m
     };
     let mut early = throttleable(peg.clone());
-    early.throttle_limits = q_limit;
+    early.guidance.throttle_limits = q_limit;
     println!("PEG (seed-peg) within 250 Pa: {}", fly(&early).message);
     let mut q_limited = throttleable(seed_start(SEED_PEG, 130.0));
     let unlimited = fly(&q_limited);
-    q_limited.throttle_limits = q_limit;
+    q_limited.guidance.throttle_limits = q_limit;
     let s = fly(&q_limited);
     println!(
         "PEG engaged at 130 s: Δv {:.2} m/s, max Q {:.1} Pa; within 250 Pa: {}, Δv {:.2} m/s, max Q {:.1} Pa",

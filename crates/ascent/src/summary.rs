@@ -159,7 +159,7 @@ pub(crate) fn degrees(rad: f64) -> f64 {
 impl Flight {
     /// The summary of this flight of `mission`.
     pub fn summary(&self, mission: &Mission) -> Summary {
-        let body = &mission.body;
+        let body = &mission.environment.body;
         let radius = body.equatorial_radius_m;
         let phase_time = |phase: Phase| {
             self.event(EventKind::PhaseStart(phase))
@@ -173,7 +173,7 @@ impl Flight {
             .last()
             .or(self.events.last().map(|e| &e.sample));
         let last_figure = |f: fn(&crate::trajectory::Sample) -> f64| last.map_or(f64::NAN, f);
-        let analytic_azimuth_deg = match mission.launch_azimuth {
+        let analytic_azimuth_deg = match mission.environment.launch_azimuth {
             LaunchAzimuth::Refined { analytic_rad, .. } => Some(analytic_rad.to_degrees()),
             _ => None,
         };
@@ -184,11 +184,12 @@ impl Flight {
             message: self.message.clone(),
             pitch_deg: mission
                 .guidance
+                .laws
                 .iter()
                 .find_map(GuidanceLaw::pitch_over_angle_rad)
                 .map(degrees),
             target_altitude_km: if has_target {
-                mission.target.altitude_m / 1e3
+                mission.guidance.target.altitude_m / 1e3
             } else {
                 f64::NAN
             },
@@ -203,7 +204,7 @@ impl Flight {
             seco_altitude_km: self.seco.as_ref().map(|s| s.altitude_m / 1e3),
             seco_speed_m_s: self.seco.as_ref().map(|s| s.inertial_speed_m_s),
             required_speed_m_s: if has_target {
-                mission.target.insertion_speed_m_s(body)
+                mission.guidance.target.insertion_speed_m_s(body)
             } else {
                 f64::NAN
             },
@@ -233,10 +234,10 @@ impl Flight {
             rhs_evaluations: self.stats.evaluations,
             accepted_steps: self.stats.accepted_steps,
             rejected_steps: self.stats.rejected_steps,
-            target_inclination_deg: mission.target.inclination_rad.map(degrees),
-            launch_latitude_deg: degrees(mission.launch.latitude_rad),
-            launch_longitude_deg: degrees(mission.launch.longitude_rad),
-            launch_azimuth_deg: degrees(mission.launch.azimuth_rad),
+            target_inclination_deg: mission.guidance.target.inclination_rad.map(degrees),
+            launch_latitude_deg: degrees(mission.environment.launch.latitude_rad),
+            launch_longitude_deg: degrees(mission.environment.launch.longitude_rad),
+            launch_azimuth_deg: degrees(mission.environment.launch.azimuth_rad),
             analytic_azimuth_deg,
             ascending_node_deg: self.orbit.ascending_node_rad.map(f64::to_degrees),
             end_time_s: last_figure(|s| s.time_s),

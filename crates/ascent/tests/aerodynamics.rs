@@ -140,7 +140,7 @@ fn thrust_at_constant_ambient_pressure_gives_the_rocket_equation_with_the_pressu
         aerodynamics: None,
     };
     let mission = Scenario::seed().to_mission().unwrap();
-    let frame = LaunchFrame::new(&body, &mission.launch);
+    let frame = LaunchFrame::new(&body, &mission.environment.launch);
     let target = TargetOrbit::circular(2e5);
     let eom = EquationsOfMotion {
         body: &body,
@@ -209,9 +209,9 @@ fn drag_is_zero_above_the_atmosphere_and_in_vacuum() {
     assert!(above > 1000 && below > 200, "{above} {below}");
     // Without an atmosphere, drag on changes nothing, to the last bit.
     let mut vacuum = with_drag(1.2);
-    vacuum.atmosphere = AtmosphereModel::Vacuum;
+    vacuum.environment.atmosphere = AtmosphereModel::Vacuum;
     let mut plain = seed();
-    plain.atmosphere = AtmosphereModel::Vacuum;
+    plain.environment.atmosphere = AtmosphereModel::Vacuum;
     let (a, b) = (
         vacuum.fly(&FlyOptions::SUMMARY_ONLY).unwrap(),
         plain.fly(&FlyOptions::SUMMARY_ONLY).unwrap(),
@@ -259,7 +259,7 @@ fn drag_in_the_dynamics_converges_to_the_seeds_estimate_and_checks_its_claim() {
         no_drag
             .samples
             .iter()
-            .map(|s| seed_drag_estimate_n(&plain.body, &s.state, 20.0, cd))
+            .map(|s| seed_drag_estimate_n(&plain.environment.body, &s.state, 20.0, cd))
             .fold(0.0, f64::max)
     };
     for (cd, tolerance) in [(1e-4, 2e-5), (0.1, 2e-3), (1.2, 2e-2)] {
@@ -274,7 +274,7 @@ fn drag_in_the_dynamics_converges_to_the_seeds_estimate_and_checks_its_claim() {
         );
         // The located peak is a peak: the drag at its state equals it.
         let peak = flight.aero.as_ref().unwrap().max_drag.as_ref().unwrap();
-        let at_peak = seed_drag_estimate_n(&mission.body, &peak.state, 20.0, cd);
+        let at_peak = seed_drag_estimate_n(&mission.environment.body, &peak.state, 20.0, cd);
         assert!((at_peak / max_drag - 1.0).abs() < 1e-12);
         // Drag peaks in stage 1, under 6 × 110.1 kN.
         let to_thrust = s.max_drag_to_thrust.unwrap();

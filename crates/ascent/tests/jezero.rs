@@ -14,11 +14,11 @@ const JEZERO: &str = include_str!("../../../examples/jezero-25deg.toml");
 fn analytic_azimuth_is_the_rotation_corrected_spherical_triangle() {
     let mission = Scenario::from_toml(JEZERO).unwrap().to_mission().unwrap();
     assert!(matches!(
-        mission.launch_azimuth,
+        mission.environment.launch_azimuth,
         LaunchAzimuth::Solved { refine: true, .. }
     ));
     // The pad on the IAU ellipsoid: geocentric latitude and distance from the spin axis.
-    let body = &mission.body;
+    let body = &mission.environment.body;
     let (a, f) = (body.equatorial_radius_m, body.flattening);
     let e2 = f * (2.0 - f);
     let phi = 18.4f64.to_radians();
@@ -30,7 +30,7 @@ fn analytic_azimuth_is_the_rotation_corrected_spherical_triangle() {
     let beta_i = (i.cos() / geocentric.cos()).asin();
     let v = (body.gm_m3_s2 / (a + 200e3)).sqrt();
     let beta = (v * beta_i.sin() - body.rotation_rate_rad_s * rho).atan2(v * beta_i.cos());
-    assert!((mission.launch.azimuth_rad - beta).abs() < 1e-12);
+    assert!((mission.environment.launch.azimuth_rad - beta).abs() < 1e-12);
     assert!(
         (beta.to_degrees() - 71.345).abs() < 0.001,
         "{}",
@@ -51,7 +51,7 @@ fn jezero_ascent_reaches_25_degrees_within_0_05() {
     let inclination = flight.orbit.inclination_rad.to_degrees();
     assert!((inclination - 25.0).abs() < 0.05, "{inclination}");
     // The seed's law still puts the orbit where it puts the equatorial one: 200 ± 4 km.
-    let radius = mission.body.equatorial_radius_m;
+    let radius = mission.environment.body.equatorial_radius_m;
     for r in [
         flight.orbit.periapsis_radius_m,
         flight.orbit.apoapsis_radius_m,
@@ -66,7 +66,7 @@ fn jezero_ascent_reaches_25_degrees_within_0_05() {
     // What `ascent run` flies is the same mission.
     let resolved = mission.with_resolved_azimuth().unwrap();
     assert_eq!(
-        resolved.launch.azimuth_rad,
-        solution.mission.launch.azimuth_rad
+        resolved.environment.launch.azimuth_rad,
+        solution.mission.environment.launch.azimuth_rad
     );
 }

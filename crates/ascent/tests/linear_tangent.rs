@@ -26,12 +26,12 @@ fn linear_tangent_flies_the_analytic_flat_planet_optimum() {
     // horizontal speed the quadrature gives.
     let g = 3.711;
     let mut mission = Scenario::seed().to_mission().unwrap();
-    mission.body = flat_planet(g);
+    mission.environment.body = flat_planet(g);
     mission.vehicle = flat_test_vehicle();
     // Out of reach: the law's energy cutoff never comes and the stage burns out.
-    mission.target = TargetOrbit::circular(1e12);
+    mission.guidance.target = TargetOrbit::circular(1e12);
     let optimum = FlatOptimum::solve(g, &mission.vehicle, 60e3);
-    mission.guidance = vec![GuidanceLaw::LinearTangent(LinearTangentSettings {
+    mission.guidance.laws = vec![GuidanceLaw::LinearTangent(LinearTangentSettings {
         epoch: TangentEpoch::Liftoff,
         coefficients: Some(TangentCoefficients {
             a: optimum.a,
@@ -62,7 +62,7 @@ fn linear_tangent_on_stage_2_saves_delta_v_and_matches_peg() {
     let saving = seed.delta_v_m_s - s.delta_v_m_s;
     assert!(saving > 30.0, "saves {saving} m/s");
     let mut peg = Scenario::seed().to_mission().unwrap();
-    peg.guidance[1] = GuidanceLaw::Peg(PegSettings {
+    peg.guidance.laws[1] = GuidanceLaw::Peg(PegSettings {
         cycle_s: 1.0,
         terminal_freeze_s: 10.0,
         free_range: FreeRange::Transversality,
@@ -83,7 +83,7 @@ fn one_linear_tangent_from_lift_off_is_the_minimum_propellant_ascent() {
     // One (a, b) from lift-off through both stages, in the launch frame: within 2 m/s of the
     // independent direct-collocation optimum of the same staging (4139.0 m/s), and not below it.
     let mut m = Scenario::seed().to_mission().unwrap();
-    m.guidance = vec![
+    m.guidance.laws = vec![
         tangent(TangentEpoch::Liftoff, 0.0),
         tangent(TangentEpoch::Liftoff, 0.0),
     ];
@@ -97,7 +97,7 @@ fn one_linear_tangent_from_lift_off_is_the_minimum_propellant_ascent() {
 #[test]
 fn a_bilinear_tangent_is_targeted_too() {
     let mut m: Mission = Scenario::seed().to_mission().unwrap();
-    m.guidance[1] = tangent(TangentEpoch::Ignition, 1e-3);
+    m.guidance.laws[1] = tangent(TangentEpoch::Ignition, 1e-3);
     let solved = solve_linear_tangent(&m).unwrap();
     let s = solved.flight.summary(&solved.mission);
     assert!(orbit_error_km(&s) < 0.001);

@@ -37,7 +37,7 @@ fn campaign(dispersions: &str, seed: u64) -> Campaign {
 /// each of `failures_s` after ignition.
 fn vertical_ascent(g: f64, failures_s: &[f64]) -> Mission {
     let mut mission = seed_mission();
-    mission.body = flat_planet(g);
+    mission.environment.body = flat_planet(g);
     mission.vehicle = Vehicle {
         payload_mass_kg: 0.0,
         stages: vec![Stage {
@@ -50,14 +50,14 @@ fn vertical_ascent(g: f64, failures_s: &[f64]) -> Mission {
         }],
         aerodynamics: None,
     };
-    mission.engine_failures = failures_s
+    mission.run.engine_failures = failures_s
         .iter()
         .map(|&after_ignition_s| EngineFailure {
             stage: 0,
             after_ignition_s,
         })
         .collect();
-    mission.guidance = vec![GuidanceLaw::SeedGravityTurn {
+    mission.guidance.laws = vec![GuidanceLaw::SeedGravityTurn {
         pitch_rad: 0.1,
         vertical_rise_m: 1e9,
     }];
@@ -158,7 +158,7 @@ fn density_scale_scales_dynamic_pressure_exactly_without_drag() {
     // at every state, so max Q is k times as large, at the same time.
     let nominal = seed_mission();
     let mut denser = nominal.clone();
-    denser.density_scale = 1.3;
+    denser.environment.density_scale = 1.3;
     let q = |m: &Mission| m.fly(&FlyOptions::SUMMARY_ONLY).unwrap().max_q.unwrap();
     let (q0, q1) = (q(&nominal), q(&denser));
     assert!((q1.dynamic_pressure_pa / q0.dynamic_pressure_pa - 1.3).abs() < 1e-12);
@@ -171,7 +171,7 @@ fn density_scale_scales_dynamic_pressure_exactly_without_drag() {
     let loss = |k: f64| {
         let mut m = nominal.clone();
         m.vehicle.aerodynamics = aero.clone();
-        m.density_scale = k;
+        m.environment.density_scale = k;
         m.fly(&FlyOptions::SUMMARY_ONLY)
             .unwrap()
             .budget
@@ -245,12 +245,13 @@ density_scale = { sigma = 0.1 }
     );
     let failure = run
         .mission
+        .run
         .engine_failures
         .first()
         .map(|f| f.after_ignition_s);
     assert_eq!(failure, run.inputs[at("stage1_engine_out_s")]);
     assert_eq!(
-        Some(run.mission.density_scale),
+        Some(run.mission.environment.density_scale),
         run.inputs[at("density_scale")]
     );
 }
@@ -401,7 +402,7 @@ fn failed_runs_are_recorded_with_their_reasons() {
 
     // A step limit is an outcome with its reason, not an abort.
     let mut tight = c.clone();
-    tight.nominal.integrator.max_steps = 20;
+    tight.nominal.run.integrator.max_steps = 20;
     let r = tight.fly_run(0);
     assert_eq!(r.outcome, RunOutcome::StepLimit);
     assert!(r.reason.contains("more than 20 steps"), "{}", r.reason);

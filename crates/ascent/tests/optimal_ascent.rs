@@ -48,8 +48,8 @@ fn assert_verified(o: &OptimalAscent) {
     let m = &o.mission;
     let f = &o.flight;
     assert_eq!(f.outcome, Outcome::Orbit, "{}", f.message);
-    let radius = m.body.equatorial_radius_m;
-    let target = m.target.altitude_m;
+    let radius = m.environment.body.equatorial_radius_m;
+    let target = m.guidance.target.altitude_m;
     let peri = f.orbit.periapsis_radius_m - radius;
     let apo = f.orbit.apoapsis_radius_m - radius;
     assert!(
@@ -57,7 +57,9 @@ fn assert_verified(o: &OptimalAscent) {
         "{peri} × {apo}"
     );
     let seco = f.seco.as_ref().unwrap();
-    assert!((seco.inertial_speed_m_s - m.target.speed_m_s(&m.body)).abs() < 1.0);
+    assert!(
+        (seco.inertial_speed_m_s - m.guidance.target.speed_m_s(&m.environment.body)).abs() < 1.0
+    );
     assert!((seco.altitude_m - target).abs() < 1e3);
     assert!(
         (seco.state.m - o.predicted_final_mass_kg).abs() < 0.5,

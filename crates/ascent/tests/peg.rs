@@ -113,7 +113,7 @@ fn peg_reaches_the_seed_orbit_within_one_percent_of_the_optimum() {
 fn peg_and_the_upfg_rule_both_reach_orbit_and_transversality_costs_less() {
     let mut m = mission(SEED_PEG);
     let nominal = fly(&m);
-    for law in &mut m.guidance {
+    for law in &mut m.guidance.laws {
         if let GuidanceLaw::Peg(s) = law {
             s.free_range = FreeRange::Upfg;
         }
@@ -166,7 +166,7 @@ fn peg_within_a_g_limit_still_reaches_the_orbit() {
     // absorbs the difference.
     let mut m = mission(SEED_PEG);
     m.vehicle.stages[0].engine.min_throttle = 0.5;
-    m.throttle_limits = ThrottleLimits {
+    m.guidance.throttle_limits = ThrottleLimits {
         max_g_load: Some(1.2),
         max_dynamic_pressure_pa: None,
     };
@@ -193,10 +193,10 @@ fn peg_inserts_at_the_periapsis_of_an_elliptical_target() {
         "{summary:?}"
     );
     let (mu, r_p) = (
-        mission.body.gm_m3_s2,
-        mission.body.equatorial_radius_m + 200e3,
+        mission.environment.body.gm_m3_s2,
+        mission.environment.body.equatorial_radius_m + 200e3,
     );
-    let a = mission.body.equatorial_radius_m + 250e3;
+    let a = mission.environment.body.equatorial_radius_m + 250e3;
     let v_p = (mu * (2.0 / r_p - 1.0 / a)).sqrt();
     assert!((summary.seco_speed_m_s.unwrap() - v_p).abs() < 0.01);
     // A circular target costs less.

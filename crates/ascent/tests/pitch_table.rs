@@ -98,7 +98,7 @@ fn a_pitch_table_flight_matches_a_polar_integration_of_the_same_steering() {
             coast_until_s: None,
         })
         .unwrap();
-    let body = &mission.body;
+    let body = &mission.environment.body;
     let stage = |k: usize| {
         let s = &mission.vehicle.stages[k];
         (s.thrust_n(), s.mass_flow_kg_s())

@@ -33,7 +33,7 @@ fn lowest_altitude_m(flight: &Flight) -> f64 {
 /// The seed's weight on its equatorial pad (N), from the sphere's formula: m (μ/R² − ω² R),
 /// gravity less the centripetal acceleration of the rotating ground.
 fn seed_pad_weight_n(mission: &Mission) -> f64 {
-    let b = &mission.body;
+    let b = &mission.environment.body;
     let r = b.equatorial_radius_m;
     let m0 = mission.vehicle.ignition_mass_kg(0);
     m0 * (b.gm_m3_s2 / (r * r) - b.rotation_rate_rad_s.powi(2) * r)

@@ -15,22 +15,22 @@ fn a_g_limited_vertical_ascent_follows_the_closed_form() {
     // m₂ = 0.9 F / g₀, a constant 90 % throttle to burnout.
     let g = 3.711;
     let mut mission = Scenario::seed().to_mission().unwrap();
-    mission.body = flat_planet(g);
+    mission.environment.body = flat_planet(g);
     mission.vehicle.stages.truncate(1);
     mission.vehicle.payload_mass_kg = 0.0;
     mission.vehicle.stages[0].dry_mass_kg = 51_810.0;
     mission.vehicle.stages[0].engine.min_throttle = 0.9;
-    mission.guidance = vec![GuidanceLaw::SeedGravityTurn {
+    mission.guidance.laws = vec![GuidanceLaw::SeedGravityTurn {
         pitch_rad: 0.1,
         // Never pitches over.
         vertical_rise_m: 1e12,
     }];
-    mission.throttle_limits = ThrottleLimits {
+    mission.guidance.throttle_limits = ThrottleLimits {
         max_g_load: Some(1.0),
         max_dynamic_pressure_pa: None,
     };
-    mission.integrator.rtol = 1e-12;
-    mission.integrator.atol = 1e-12;
+    mission.run.integrator.rtol = 1e-12;
+    mission.run.integrator.atol = 1e-12;
     let flight = mission.fly(&FlyOptions::SUMMARY_ONLY).unwrap();
     assert_eq!(flight.outcome, Outcome::PropellantExhausted);
 
@@ -40,7 +40,7 @@ fn a_g_limited_vertical_ascent_follows_the_closed_form() {
         stage.exhaust_velocity_m_s(),
         stage.mass_flow_kg_s(),
     );
-    let g0 = mission.standard_gravity_m_s2;
+    let g0 = mission.run.standard_gravity_m_s2;
     let (m0, mb) = (mission.vehicle.ignition_mass_kg(0), 51_810.0);
     let m1 = f / g0;
     let t1 = (m0 - m1) / mdot;
@@ -153,7 +153,7 @@ fn an_engine_that_does_not_throttle_cannot_hold_a_limit_and_says_so() {
     // The seed's RL-10s have min_throttle = 1: under a 1.2 g limit the flight is the seed's,
     // and the timeline marks where the limit would have needed less than the engines give.
     let mut limited = Scenario::seed().to_mission().unwrap();
-    limited.throttle_limits = ThrottleLimits {
+    limited.guidance.throttle_limits = ThrottleLimits {
         max_g_load: Some(1.2),
         max_dynamic_pressure_pa: None,
     };

@@ -80,7 +80,7 @@ fn thrust_without_gravity_gives_tsiolkovsky() {
         ..Body::mars_seed()
     };
     let mission = seed_mission();
-    let frame = LaunchFrame::new(&body, &mission.launch);
+    let frame = LaunchFrame::new(&body, &mission.environment.launch);
     let vehicle = one_stage_vehicle(5_000.0, 20_000.0);
     let target = TargetOrbit::circular(2e5);
     let dir = Vector3::new(0.6, -0.8, 0.0);
@@ -121,7 +121,7 @@ fn vertical_ascent_in_uniform_gravity_matches_the_rocket_equation() {
     let g = 3.711;
     let body = flat_planet(g);
     let mission = seed_mission();
-    let frame = LaunchFrame::new(&body, &mission.launch);
+    let frame = LaunchFrame::new(&body, &mission.environment.launch);
     let vehicle = one_stage_vehicle(5_000.0, 15_000.0);
     let target = TargetOrbit::circular(2e5);
     let guidance = FixedDirection(frame.up);
@@ -166,9 +166,9 @@ fn pitch_over_event_lands_on_the_analytic_crossing_time() {
     // h(t) = 100 m, whose root is found here from the closed form to 1e-13 s.
     let g = 3.711;
     let mut mission = seed_mission();
-    mission.body = flat_planet(g);
+    mission.environment.body = flat_planet(g);
     mission.vehicle = one_stage_vehicle(20_000.0, 30_000.0);
-    mission.guidance = vec![GuidanceLaw::SeedGravityTurn {
+    mission.guidance.laws = vec![GuidanceLaw::SeedGravityTurn {
         pitch_rad: 4.35_f64.to_radians(),
         vertical_rise_m: 100.0,
     }];
@@ -233,8 +233,8 @@ fn downrange_is_the_seeds_surface_arc() {
     let flight = mission.fly(&mission.full_run()).unwrap();
     let frame = mission.launch_frame();
     let (r_mars, omega) = (
-        mission.body.equatorial_radius_m,
-        mission.body.rotation_rate_rad_s,
+        mission.environment.body.equatorial_radius_m,
+        mission.environment.body.rotation_rate_rad_s,
     );
     for s in flight.samples.iter().filter(|s| s.time_s < 1000.0) {
         let p = frame.to_launch(&s.state.r);
@@ -249,7 +249,7 @@ fn the_coast_keeps_the_cutoff_orbit() {
     let flight = mission.fly(&mission.full_run()).unwrap();
     let end = flight.samples.last().unwrap();
     assert!((end.time_s - 6500.0).abs() < 1e-9);
-    let mu = mission.body.gm_m3_s2;
+    let mu = mission.environment.body.gm_m3_s2;
     let o = Orbit::from_state(mu, &end.state.r, &end.state.v);
     assert!((o.periapsis_radius_m - flight.orbit.periapsis_radius_m).abs() < 1e-3);
     assert!((o.apoapsis_radius_m - flight.orbit.apoapsis_radius_m).abs() < 1e-3);
@@ -293,7 +293,8 @@ fn a_coast_between_stages_conserves_energy_and_ends_at_its_time() {
     let mut mission = seed_mission();
     mission.vehicle.stages[1].ignition_delay_s = 100.0;
     let flight = mission.fly(&FlyOptions::SUMMARY_ONLY).unwrap();
-    let energy = |s: &State| 0.5 * s.v.norm_squared() - mission.body.gm_m3_s2 / s.r.norm();
+    let energy =
+        |s: &State| 0.5 * s.v.norm_squared() - mission.environment.body.gm_m3_s2 / s.r.norm();
     let meco = flight.meco.as_ref().unwrap();
     let ignition = flight.event(EventKind::Ignition).unwrap();
     assert!((ignition.sample.time_s - (332.7 + 100.0)).abs() < 1e-9);

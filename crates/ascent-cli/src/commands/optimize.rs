@@ -112,7 +112,7 @@ pub fn run(args: &OptimizeArgs) -> Result<(), Failure> {
     let solve_time_s = start.elapsed().as_secs_f64();
     let guidance = mission
         .fly(&FlyOptions {
-            record_step_s: Some(mission.output_step_s),
+            record_step_s: Some(mission.run.output_step_s),
             coast_until_s: None,
         })
         .context("the scenario's own guidance could not be flown")?;

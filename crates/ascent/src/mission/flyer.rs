@@ -118,8 +118,8 @@ impl<'a> Flyer<'a> {
             Some(k) if k < vehicle.stages.len() => vehicle.burnout_mass_kg(k),
             _ => 0.0,
         };
-        let body = &self.mission.body;
-        let conditions = self.mission.end;
+        let body = &self.mission.environment.body;
+        let conditions = self.mission.run.end;
         let burnout = StateEvent(|_, s: &State| s.m - burnout_mass);
         let impact = StateEvent(|_, s: &State| body.altitude_m(&s.r));
         let end_altitude = conditions
@@ -235,7 +235,7 @@ impl<'a> Flyer<'a> {
     /// change of h over a millisecond of straight-line motion, which is zero to rounding for a
     /// vehicle at rest on the rotating pad.
     fn descending_on_surface(&self) -> bool {
-        let body = &self.mission.body;
+        let body = &self.mission.environment.body;
         let s = self.state();
         let h = body.altitude_m(&s.r);
         const DT_S: f64 = 1e-3;

@@ -48,10 +48,21 @@ pub struct EngineFailure {
     pub after_ignition_s: f64,
 }
 
-/// A validated mission: everything a flight needs, in SI units.
+/// A validated mission: everything a flight needs, in SI units, grouped as the scenario file
+/// groups it: where it flies (`environment`), what flies (`vehicle`), how it is steered and
+/// to what orbit (`guidance`), and how the run is computed and ended (`run`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mission {
     pub name: String,
+    pub environment: Environment,
+    pub vehicle: Vehicle,
+    pub guidance: MissionGuidance,
+    pub run: RunSettings,
+}
+
+/// Where the vehicle flies: the planet, its air, the launch site and the state at t = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Environment {
     pub body: Body,
     pub atmosphere: AtmosphereModel,
     /// Factor on the atmosphere model's density and pressure (1: the model), for a denser or
@@ -60,19 +71,28 @@ pub struct Mission {
     /// models the air itself (the q limiter) keeps the model's: it is what the vehicle knows,
     /// not the day's air.
     pub density_scale: f64,
-    /// Failure cases: engines that shut down in flight (none in a nominal mission).
-    pub engine_failures: Vec<EngineFailure>,
     pub launch: LaunchSite,
     /// Whether the launch azimuth was given or solved for the target inclination.
     pub launch_azimuth: LaunchAzimuth,
     /// Lift-off from the pad, or a given state.
     pub initial: InitialCondition,
-    pub target: TargetOrbit,
-    pub vehicle: Vehicle,
+}
+
+/// How the vehicle is steered, and to what: the laws, the limits they fly within, the target
+/// orbit they aim for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MissionGuidance {
     /// One guidance law per stage, in firing order.
-    pub guidance: Vec<GuidanceLaw>,
+    pub laws: Vec<GuidanceLaw>,
     /// Throttle limits every stage's law flies within.
     pub throttle_limits: ThrottleLimits,
+    pub target: TargetOrbit,
+}
+
+/// How the run is computed and when it ends: the integrator, constants of the reports, the
+/// output grid, the coast after cutoff, the end conditions, and the failure cases injected.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSettings {
     pub integrator: ode::Options,
     /// Standard gravity for g-loads (m/s²).
     pub standard_gravity_m_s2: f64,
@@ -82,6 +102,8 @@ pub struct Mission {
     pub coast_until_s: f64,
     /// Conditions that end the run wherever it is.
     pub end: EndConditions,
+    /// Failure cases: engines that shut down in flight (none in a nominal mission).
+    pub engine_failures: Vec<EngineFailure>,
 }
 
 /// Conditions that end a run before its own events do: powered or not, the flight stops at the
@@ -120,10 +142,10 @@ impl Mission {
         powered: Option<PoweredFlight<'a>>,
     ) -> EquationsOfMotion<'a> {
         EquationsOfMotion {
-            body: &self.body,
+            body: &self.environment.body,
             powered,
             drag: self.vehicle.aerodynamics.as_ref().map(|aerodynamics| Drag {
-                atmosphere: &self.atmosphere,
+                atmosphere: &self.environment.atmosphere,
                 aerodynamics,
             }),
         }
@@ -144,7 +166,7 @@ impl Mission {
     /// them when the air is in the dynamics, none otherwise.
     pub fn air_boundaries_m(&self) -> Vec<f64> {
         if self.air_in_dynamics() {
-            self.atmosphere.discontinuities_m()
+            self.environment.atmosphere.discontinuities_m()
         } else {
             Vec::new()
         }
@@ -152,16 +174,16 @@ impl Mission {
 
     /// A fresh law for stage `k` (0-based): the scenario's, within the throttle limits.
     pub fn stage_guidance(&self, k: usize) -> Box<dyn Guidance> {
-        let law = self.guidance[k].build();
-        if self.throttle_limits.is_empty() {
+        let law = self.guidance.laws[k].build();
+        if self.guidance.throttle_limits.is_empty() {
             return law;
         }
         Box::new(ThrottleLimited::new(
             law,
-            self.throttle_limits,
+            self.guidance.throttle_limits,
             LimiterEnvironment {
-                standard_gravity_m_s2: self.standard_gravity_m_s2,
-                atmosphere: self.atmosphere.clone(),
+                standard_gravity_m_s2: self.run.standard_gravity_m_s2,
+                atmosphere: self.environment.atmosphere.clone(),
                 aerodynamics: self.vehicle.aerodynamics.clone(),
             },
         ))
@@ -169,23 +191,23 @@ impl Mission {
 
     /// The launch-aligned inertial frame of this mission.
     pub fn launch_frame(&self) -> LaunchFrame {
-        LaunchFrame::new(&self.body, &self.launch)
+        LaunchFrame::new(&self.environment.body, &self.environment.launch)
     }
 
     /// Options that record the whole run as the scenario asks.
     pub fn full_run(&self) -> FlyOptions {
         FlyOptions {
-            record_step_s: Some(self.output_step_s),
-            coast_until_s: Some(self.coast_until_s),
+            record_step_s: Some(self.run.output_step_s),
+            coast_until_s: Some(self.run.coast_until_s),
         }
     }
 
     /// The state at t = 0: on the pad at rest on the rotating surface, or the given one.
     pub fn initial_state(&self, frame: &LaunchFrame) -> State {
-        let (r, v) = match self.initial {
+        let (r, v) = match self.environment.initial {
             InitialCondition::Pad => {
                 let r = frame.site_position;
-                (r, self.body.angular_velocity().cross(&r))
+                (r, self.environment.body.angular_velocity().cross(&r))
             }
             InitialCondition::State {
                 position_m,
@@ -204,30 +226,35 @@ impl Mission {
     /// stage burns out or the flight ends; then the coast the options ask for.
     pub fn fly(&self, options: &FlyOptions) -> Result<Flight, FlightError> {
         self.validate()?;
-        if let Some(k) = self.guidance.iter().position(GuidanceLaw::needs_targeting) {
+        if let Some(k) = self
+            .guidance
+            .laws
+            .iter()
+            .position(GuidanceLaw::needs_targeting)
+        {
             return Err(FlightError::UnsolvedGuidance { stage: k + 1 });
         }
         let frame = self.launch_frame();
         let atmosphere = DensityScaled {
-            model: &self.atmosphere,
-            scale: self.density_scale,
+            model: &self.environment.atmosphere,
+            scale: self.environment.density_scale,
         };
         let mut flyer = Flyer {
             mission: self,
             frame: &frame,
             obs: Observables {
-                body: &self.body,
+                body: &self.environment.body,
                 atmosphere: &atmosphere,
                 launch: &frame,
-                standard_gravity_m_s2: self.standard_gravity_m_s2,
+                standard_gravity_m_s2: self.run.standard_gravity_m_s2,
                 aerodynamics: self.vehicle.aerodynamics.as_ref(),
             },
             layers: AtmosphereLayers::new(
                 self.air_boundaries_m(),
-                self.body.altitude_m(&frame.site_position),
+                self.environment.body.altitude_m(&frame.site_position),
             ),
             record_step_s: options.record_step_s,
-            integrator: self.integrator.clone(),
+            integrator: self.run.integrator.clone(),
             log: FlightLog::default(),
             t: 0.0,
             y: self.initial_state(&frame).to_vector(),
@@ -240,7 +267,7 @@ impl Mission {
         let mut meco: Option<Sample> = None;
         if n_stages == 0 {
             // An unpowered vehicle: one coast to the end of the run.
-            let t_end = self.end.time_s.unwrap_or(self.coast_until_s);
+            let t_end = self.run.end.time_s.unwrap_or(self.run.coast_until_s);
             end = flyer.coast(0, t_end, false)?;
         }
         for k in 0..n_stages {
@@ -266,12 +293,12 @@ impl Mission {
 impl Flyer<'_> {
     /// Logs the start of the flight; returns the first stage (1-based; 0 without stages).
     fn lift_off(&mut self) -> usize {
-        let (first_stage, first_phase) = match self.mission.guidance.first() {
+        let (first_stage, first_phase) = match self.mission.guidance.laws.first() {
             Some(law) => (1, law.build().phase()),
             None => (0, Phase::Coast),
         };
         let start = self.sample_now(first_stage, first_phase);
-        let label = match self.mission.initial {
+        let label = match self.mission.environment.initial {
             InitialCondition::Pad => "lift-off",
             InitialCondition::State { .. } => "start (given state)",
         };
@@ -291,7 +318,11 @@ impl Flyer<'_> {
         let m = self.mission;
         let n_stages = m.vehicle.stages.len();
         let cutoff_state = self.state();
-        let orbit = Orbit::from_state(m.body.gm_m3_s2, &cutoff_state.r, &cutoff_state.v);
+        let orbit = Orbit::from_state(
+            m.environment.body.gm_m3_s2,
+            &cutoff_state.r,
+            &cutoff_state.v,
+        );
         let t_s = self.t;
         let powered = n_stages > 0 && !end.ends_flight();
         let seco = powered.then(|| self.sample_now(last_stage, Phase::Coast));
@@ -306,13 +337,14 @@ impl Flyer<'_> {
                 Termination::Cutoff {
                     t_s,
                     orbit: &orbit,
-                    equatorial_radius_m: m.body.equatorial_radius_m,
+                    equatorial_radius_m: m.environment.body.equatorial_radius_m,
                 }
             }
             (SegmentEnd::Burnout, _, _) => Termination::PropellantExhausted {
                 t_s,
                 stage: last_stage,
-                periapsis_altitude_m: orbit.periapsis_radius_m - m.body.equatorial_radius_m,
+                periapsis_altitude_m: orbit.periapsis_radius_m
+                    - m.environment.body.equatorial_radius_m,
             },
             (SegmentEnd::Stopped | SegmentEnd::Elapsed, _, Some(last)) => {
                 Termination::EndCondition {

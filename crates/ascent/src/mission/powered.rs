@@ -33,6 +33,7 @@ impl FailureSchedule {
     /// The schedule of stage `k` (0-based) lit at `ignition_s`.
     fn new(mission: &Mission, k: usize, ignition_s: f64) -> FailureSchedule {
         let mut times_s: Vec<f64> = mission
+            .run
             .engine_failures
             .iter()
             .filter(|f: &&EngineFailure| f.stage == k)
@@ -111,7 +112,7 @@ impl Flyer<'_> {
     fn pad_thrust_and_weight(&self, ctx: &FlightContext) -> (f64, f64) {
         let stage = ctx.stage();
         let s = self.state();
-        let body = &self.mission.body;
+        let body = &self.mission.environment.body;
         let pressure = if stage.engine.feels_ambient_pressure() {
             self.obs.atmosphere.air(body.altitude_m(&s.r)).pressure_pa
         } else {
@@ -129,9 +130,9 @@ impl Flyer<'_> {
         let failures = FailureSchedule::new(m, k, self.t);
         let mut lost = 0;
         let mut ctx = FlightContext {
-            body: &m.body,
+            body: &m.environment.body,
             launch: self.frame,
-            target: &m.target,
+            target: &m.guidance.target,
             vehicle: &m.vehicle,
             stage_index: k,
             ignition_time_s: self.t,
@@ -150,7 +151,7 @@ impl Flyer<'_> {
             self.log
                 .event(EventKind::EngineOut, engine_out_label(&ctx), at);
         }
-        if k == 0 && self.t == 0.0 && m.initial == InitialCondition::Pad {
+        if k == 0 && self.t == 0.0 && m.environment.initial == InitialCondition::Pad {
             let (thrust_n, weight_n) = self.pad_thrust_and_weight(&ctx);
             if thrust_n <= weight_n {
                 // The flight's one row: the vehicle on the pad.

@@ -36,12 +36,12 @@ impl Mission {
     /// positive run settings and a finite initial state. [`Mission::fly`] calls it first.
     pub fn validate(&self) -> Result<(), MissionError> {
         let stages = &self.vehicle.stages;
-        if self.guidance.len() != stages.len() {
+        if self.guidance.laws.len() != stages.len() {
             return Err(error(
-                "guidance",
+                "guidance.laws",
                 format!(
                     "needs one law per stage: {} law(s) for {} stage(s)",
-                    self.guidance.len(),
+                    self.guidance.laws.len(),
                     stages.len()
                 ),
             ));
@@ -98,8 +98,8 @@ impl Mission {
                 ));
             }
         }
-        for (i, failure) in self.engine_failures.iter().enumerate() {
-            let field = |name: &str| format!("engine_failures[{i}].{name}");
+        for (i, failure) in self.run.engine_failures.iter().enumerate() {
+            let field = |name: &str| format!("run.engine_failures[{i}].{name}");
             let Some(stage) = stages.get(failure.stage) else {
                 return Err(error(
                     field("stage"),
@@ -117,6 +117,7 @@ impl Mission {
                 false,
             )?;
             let lost = self
+                .run
                 .engine_failures
                 .iter()
                 .filter(|f| f.stage == failure.stage)
@@ -131,33 +132,44 @@ impl Mission {
                 ));
             }
         }
-        at_least("density_scale", self.density_scale, 0.0, false)?;
         at_least(
-            "standard_gravity_m_s2",
-            self.standard_gravity_m_s2,
+            "environment.density_scale",
+            self.environment.density_scale,
+            0.0,
+            false,
+        )?;
+        at_least(
+            "run.standard_gravity_m_s2",
+            self.run.standard_gravity_m_s2,
             0.0,
             true,
         )?;
-        at_least("output_step_s", self.output_step_s, 0.0, true)?;
-        if self.coast_until_s.is_nan() {
-            return Err(error("coast_until_s", "must not be NaN"));
+        at_least("run.output_step_s", self.run.output_step_s, 0.0, true)?;
+        if self.run.coast_until_s.is_nan() {
+            return Err(error("run.coast_until_s", "must not be NaN"));
         }
-        if let Some(t) = self.end.time_s {
-            at_least("end.time_s", t, 0.0, false)?;
+        if let Some(t) = self.run.end.time_s {
+            at_least("run.end.time_s", t, 0.0, false)?;
         }
-        if let Some(h) = self.end.altitude_m
+        if let Some(h) = self.run.end.altitude_m
             && !h.is_finite()
         {
-            return Err(error("end.altitude_m", format!("must be finite, got {h}")));
+            return Err(error(
+                "run.end.altitude_m",
+                format!("must be finite, got {h}"),
+            ));
         }
         if let super::InitialCondition::State {
             position_m,
             velocity_m_s,
-        } = &self.initial
+        } = &self.environment.initial
             && !(position_m.iter().all(|x| x.is_finite())
                 && velocity_m_s.iter().all(|x| x.is_finite()))
         {
-            return Err(error("initial", "the given state must be finite"));
+            return Err(error(
+                "environment.initial",
+                "the given state must be finite",
+            ));
         }
         Ok(())
     }
@@ -175,20 +187,20 @@ mod tests {
         assert_eq!(seed.validate(), Ok(()));
 
         let mut fewer_laws = seed.clone();
-        fewer_laws.guidance.pop();
+        fewer_laws.guidance.laws.pop();
         let e = fewer_laws.fly(&FlyOptions::SUMMARY_ONLY).unwrap_err();
         assert!(
-            matches!(&e, FlightError::InvalidMission(m) if m.field == "guidance"),
+            matches!(&e, FlightError::InvalidMission(m) if m.field == "guidance.laws"),
             "{e}"
         );
 
         let mut no_stage = seed.clone();
-        no_stage.engine_failures.push(EngineFailure {
+        no_stage.run.engine_failures.push(EngineFailure {
             stage: 2,
             after_ignition_s: 10.0,
         });
         let e = no_stage.validate().unwrap_err();
-        assert_eq!(e.field, "engine_failures[0].stage");
+        assert_eq!(e.field, "run.engine_failures[0].stage");
 
         let mut nan_mass = seed.clone();
         nan_mass.vehicle.stages[1].dry_mass_kg = f64::NAN;
@@ -199,14 +211,14 @@ mod tests {
         let mut all_out = seed.clone();
         let engines = all_out.vehicle.stages[0].engine_count;
         for _ in 0..engines {
-            all_out.engine_failures.push(EngineFailure {
+            all_out.run.engine_failures.push(EngineFailure {
                 stage: 0,
                 after_ignition_s: 1.0,
             });
         }
         assert_eq!(
             all_out.validate().unwrap_err().field,
-            "engine_failures[0].stage"
+            "run.engine_failures[0].stage"
         );
     }
 }

@@ -191,7 +191,7 @@ impl DispersedInput {
     /// has no such parameter.
     pub fn nominal(mission: &Mission, stage: usize, quantity: StageQuantity) -> Option<f64> {
         let s = mission.vehicle.stages.get(stage)?;
-        let law = mission.guidance.get(stage)?;
+        let law = mission.guidance.laws.get(stage)?;
         match (quantity, law) {
             (StageQuantity::Thrust, _) => Some(s.engine.thrust_n),
             (StageQuantity::Isp, _) => Some(s.engine.isp_s),
@@ -263,7 +263,7 @@ impl DispersedInput {
                     return Err(invalid(value, unit, reason));
                 }
                 let s = &mut mission.vehicle.stages[stage];
-                match (quantity, &mut mission.guidance[stage]) {
+                match (quantity, &mut mission.guidance.laws[stage]) {
                     (StageQuantity::Thrust, _) => s.engine.thrust_n = value,
                     (StageQuantity::Isp, _) => s.engine.isp_s = value,
                     (StageQuantity::DryMass, _) => s.dry_mass_kg = value,
@@ -306,9 +306,9 @@ impl DispersedInput {
                         ));
                     }
                 }
-                mission.engine_failures.retain(|f| f.stage != stage);
+                mission.run.engine_failures.retain(|f| f.stage != stage);
                 if let Some(after_ignition_s) = draw {
-                    mission.engine_failures.push(EngineFailure {
+                    mission.run.engine_failures.push(EngineFailure {
                         stage,
                         after_ignition_s,
                     });
@@ -316,11 +316,11 @@ impl DispersedInput {
                 Ok(draw)
             }
             DispersedInput::DensityScale(_) => {
-                let value = mission.density_scale + draw.unwrap_or(0.0);
+                let value = mission.environment.density_scale + draw.unwrap_or(0.0);
                 if value.is_nan() || value < 0.0 {
                     return Err(invalid(value, "", "must be >= 0"));
                 }
-                mission.density_scale = value;
+                mission.environment.density_scale = value;
                 Ok(Some(value))
             }
         }

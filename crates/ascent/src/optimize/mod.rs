@@ -201,7 +201,7 @@ pub fn optimal_ascent(
     let coast_s = tr.coast_s(&x);
     let last_burn_s = tr.last_burn_s(&x);
     let mut optimal = mission.clone();
-    for (law, table) in optimal.guidance.iter_mut().zip(&steering) {
+    for (law, table) in optimal.guidance.laws.iter_mut().zip(&steering) {
         *law = GuidanceLaw::PitchTable(table.clone());
     }
     if n > 1 {

@@ -234,7 +234,7 @@ impl<'a> Transcription<'a> {
                 }),
             })
             .collect();
-        let length_scale_m = mission.body.equatorial_radius_m;
+        let length_scale_m = mission.environment.body.equatorial_radius_m;
         Ok(Transcription {
             mission,
             frame: mission.launch_frame(),
@@ -246,7 +246,7 @@ impl<'a> Transcription<'a> {
             coast_var,
             unknowns,
             length_scale_m,
-            speed_scale_m_s: (mission.body.gm_m3_s2 / length_scale_m).sqrt(),
+            speed_scale_m_s: (mission.environment.body.gm_m3_s2 / length_scale_m).sqrt(),
         })
     }
 
@@ -276,8 +276,13 @@ impl<'a> Transcription<'a> {
         if let Some(var) = self.coast_var {
             // Up to half the target orbit's period.
             let period = std::f64::consts::TAU
-                * (self.mission.target.radius_m(&self.mission.body).powi(3)
-                    / self.mission.body.gm_m3_s2)
+                * (self
+                    .mission
+                    .guidance
+                    .target
+                    .radius_m(&self.mission.environment.body)
+                    .powi(3)
+                    / self.mission.environment.body.gm_m3_s2)
                     .sqrt();
             b[var] = (0.0, 0.5 * period / COAST_SCALE_S);
         }
@@ -327,9 +332,9 @@ impl<'a> Transcription<'a> {
     fn context(&self, stage_index: usize) -> FlightContext<'_> {
         let m = self.mission;
         FlightContext {
-            body: &m.body,
+            body: &m.environment.body,
             launch: &self.frame,
-            target: &m.target,
+            target: &m.guidance.target,
             vehicle: &m.vehicle,
             stage_index,
             ignition_time_s: 0.0,
@@ -386,7 +391,7 @@ impl<'a> Transcription<'a> {
                     let eom = self.mission.equations_of_motion(Some(PoweredFlight {
                         guidance: &law,
                         ctx,
-                        ambient: &self.mission.atmosphere,
+                        ambient: &self.mission.environment.atmosphere,
                     }));
                     y = ode::integrate_fixed(&eom, Method::Dop853, t0, y, t1, steps);
                 };
@@ -460,8 +465,8 @@ impl<'a> Transcription<'a> {
         if i + 1 < self.segments.len() {
             return self.scaled(&s).to_vec();
         }
-        let body = &self.mission.body;
-        let target = &self.mission.target;
+        let body = &self.mission.environment.body;
+        let target = &self.mission.guidance.target;
         let r = s.r.norm();
         vec![
             (r - target.radius_m(body)) / l,

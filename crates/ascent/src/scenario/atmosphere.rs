@@ -240,7 +240,7 @@ mod tests {
              surface_density_kg_m3 = 0.020\nscale_height_km = 11.1\ntemperature_k = 210.0\n",
         );
         let m = Scenario::from_toml(&text).unwrap().to_mission().unwrap();
-        let rho = m.atmosphere.density_kg_m3(22.2e3);
+        let rho = m.environment.atmosphere.density_kg_m3(22.2e3);
         assert!((rho - 0.020 * (-2.0f64).exp()).abs() < 1e-15);
     }
 
@@ -262,9 +262,9 @@ mod tests {
         assert_eq!(s.atmosphere.as_ref().unwrap().table_file(), None);
         let m = s.to_mission().unwrap();
         // Halfway up: √(0.0150 · 0.0065) by log-linear interpolation.
-        let rho = m.atmosphere.density_kg_m3(5e3);
+        let rho = m.environment.atmosphere.density_kg_m3(5e3);
         assert!((rho - (0.0150f64 * 0.0065).sqrt()).abs() < 1e-15);
-        assert_eq!(m.atmosphere.density_kg_m3(10.001e3), 0.0);
+        assert_eq!(m.environment.atmosphere.density_kg_m3(10.001e3), 0.0);
         // The inline scenario parses back to the same mission.
         let again = Scenario::from_toml(&s.to_toml())
             .unwrap()

@@ -159,7 +159,7 @@ impl Scenario {
                         format!(
                             "stage {}'s guidance law `{}` has no such parameter",
                             k + 1,
-                            mission.guidance[k].name()
+                            mission.guidance.laws[k].name()
                         ),
                     ));
                 }

@@ -325,14 +325,14 @@ mod tests {
             .unwrap()
             .to_mission()
             .unwrap();
-        let GuidanceLaw::Peg(s) = &m.guidance[0] else {
+        let GuidanceLaw::Peg(s) = &m.guidance.laws[0] else {
             panic!("stage 1 flies PEG")
         };
         let liftoff = s.liftoff.as_ref().unwrap();
         assert_eq!(liftoff.pitch_rad, 30f64.to_radians());
         assert_eq!(liftoff.vertical_rise_m, 10.0);
         assert_eq!((s.cycle_s, s.terminal_freeze_s), (1.0, 10.0));
-        let GuidanceLaw::Peg(s) = &m.guidance[1] else {
+        let GuidanceLaw::Peg(s) = &m.guidance.laws[1] else {
             panic!("stage 2 flies PEG")
         };
         assert!(s.liftoff.is_none());
@@ -341,6 +341,7 @@ mod tests {
             .unwrap()
             .to_mission()
             .unwrap()
+            .guidance
             .throttle_limits;
         assert_eq!(limits.max_g_load, Some(1.2));
         assert_eq!(limits.max_dynamic_pressure_pa, None);

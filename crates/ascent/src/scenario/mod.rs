@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::guidance::{GuidanceLaw, ThrottleLimits};
 use crate::launch::{InitialCondition, LaunchAzimuth};
-use crate::mission::Mission;
+use crate::mission::{Environment, Mission, MissionGuidance, RunSettings};
 
 mod atmosphere;
 mod check;
@@ -173,25 +173,31 @@ impl Scenario {
         )?;
         let mission = Mission {
             name: self.name.clone(),
-            body,
-            atmosphere,
-            density_scale: 1.0,
-            engine_failures: Vec::new(),
-            launch,
-            launch_azimuth,
-            initial,
-            target,
+            environment: Environment {
+                body,
+                atmosphere,
+                density_scale: 1.0,
+                launch,
+                launch_azimuth,
+                initial,
+            },
             vehicle,
-            guidance,
-            throttle_limits: self
-                .throttle_limits
-                .as_ref()
-                .map_or(Ok(ThrottleLimits::default()), ThrottleLimitsSpec::to_limits)?,
-            integrator,
-            standard_gravity_m_s2: g0,
-            output_step_s,
-            coast_until_s,
-            end: self.end.to_conditions()?,
+            guidance: MissionGuidance {
+                laws: guidance,
+                throttle_limits: self
+                    .throttle_limits
+                    .as_ref()
+                    .map_or(Ok(ThrottleLimits::default()), ThrottleLimitsSpec::to_limits)?,
+                target,
+            },
+            run: RunSettings {
+                integrator,
+                standard_gravity_m_s2: g0,
+                output_step_s,
+                coast_until_s,
+                end: self.end.to_conditions()?,
+                engine_failures: Vec::new(),
+            },
         };
         self.to_dispersions(&mission)?;
         Ok(mission)

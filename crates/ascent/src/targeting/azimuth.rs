@@ -60,14 +60,14 @@ impl Mission {
     /// This mission launched at another azimuth (rad).
     pub fn with_azimuth(&self, azimuth_rad: f64) -> Mission {
         let mut m = self.clone();
-        m.launch.azimuth_rad = azimuth_rad;
+        m.environment.launch.azimuth_rad = azimuth_rad;
         m
     }
 
     /// The mission as it will fly: with its solved azimuth refined on the simulation when the
     /// scenario asks for it ([`LaunchAzimuth::Solved`] with `refine`), else unchanged.
     pub fn with_resolved_azimuth(self) -> Result<Mission, AzimuthError> {
-        match self.launch_azimuth {
+        match self.environment.launch_azimuth {
             LaunchAzimuth::Solved { refine: true, .. } => Ok(self.with_targeted_azimuth()?.mission),
             _ => Ok(self),
         }
@@ -78,13 +78,14 @@ impl Mission {
     /// method on the simulation.
     pub fn with_targeted_azimuth(&self) -> Result<AzimuthSolution, AzimuthError> {
         let target_rad = self
+            .guidance
             .target
             .inclination_rad
             .ok_or(AzimuthError::NoTargetInclination)?;
-        let branch = match self.launch_azimuth {
+        let branch = match self.environment.launch_azimuth {
             LaunchAzimuth::Solved { branch, .. } | LaunchAzimuth::Refined { branch, .. } => branch,
             LaunchAzimuth::Given => {
-                if self.launch.azimuth_rad.cos() >= 0.0 {
+                if self.environment.launch.azimuth_rad.cos() >= 0.0 {
                     AzimuthBranch::Northbound
                 } else {
                     AzimuthBranch::Southbound
@@ -98,7 +99,7 @@ impl Mission {
                 flight.orbit.inclination_rad - target_rad
             })
         };
-        let az0 = self.launch.azimuth_rad;
+        let az0 = self.environment.launch.azimuth_rad;
         let e0 = error(az0)?;
         let azimuth_rad = if e0 == 0.0 {
             az0
@@ -131,7 +132,7 @@ impl Mission {
                 .ok_or_else(|| AzimuthError::Solver("no best point".to_string()))?
         };
         let mut mission = self.with_azimuth(azimuth_rad.rem_euclid(std::f64::consts::TAU));
-        mission.launch_azimuth = LaunchAzimuth::Refined {
+        mission.environment.launch_azimuth = LaunchAzimuth::Refined {
             branch,
             analytic_rad: az0,
         };

@@ -70,6 +70,7 @@ impl Mission {
     pub fn with_pitch(&self, pitch_rad: f64) -> Option<Mission> {
         let mut m = self.clone();
         *m.guidance
+            .laws
             .iter_mut()
             .find_map(GuidanceLaw::pitch_over_angle_mut)? = pitch_rad;
         Some(m)
@@ -88,7 +89,7 @@ pub enum OrbitConstraint {
 impl OrbitConstraint {
     /// How far inside the constraint the flight ends (m): ≥ 0 when it is met.
     pub fn margin_m(&self, mission: &Mission, flight: &Flight) -> f64 {
-        let radius = mission.body.equatorial_radius_m;
+        let radius = mission.environment.body.equatorial_radius_m;
         match *self {
             OrbitConstraint::MinPeriapsisAltitude(h) => {
                 flight.orbit.periapsis_radius_m - radius - h
@@ -329,7 +330,7 @@ mod tests {
             &[OrbitConstraint::MinPeriapsisAltitude(h)],
         )
         .unwrap();
-        let radius = mission.body.equatorial_radius_m;
+        let radius = mission.environment.body.equatorial_radius_m;
         let periapsis_at = |deg: f64| {
             let f = mission
                 .with_pitch(deg.to_radians())

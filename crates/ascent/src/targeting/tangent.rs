@@ -60,7 +60,7 @@ impl Mission {
     /// This mission with `coefficients` in every tangent law that has none.
     pub fn with_tangent_coefficients(&self, coefficients: TangentCoefficients) -> Mission {
         let mut m = self.clone();
-        for law in &mut m.guidance {
+        for law in &mut m.guidance.laws {
             if let GuidanceLaw::LinearTangent(s) = law
                 && s.coefficients.is_none()
             {
@@ -72,7 +72,7 @@ impl Mission {
 
     /// Whether some law still needs its coefficients solved.
     pub fn needs_targeting(&self) -> bool {
-        self.guidance.iter().any(GuidanceLaw::needs_targeting)
+        self.guidance.laws.iter().any(GuidanceLaw::needs_targeting)
     }
 }
 
@@ -82,7 +82,11 @@ fn miss_at(
     vary: &Vary<TangentCoefficients, FlightError>,
     c: TangentCoefficients,
 ) -> Result<Vector2<f64>, FlightError> {
-    let target = vary.mission().target.radius_m(&vary.mission().body);
+    let target = vary
+        .mission()
+        .guidance
+        .target
+        .radius_m(&vary.mission().environment.body);
     vary.achieved(c, |flight| {
         let end = flight
             .seco
@@ -99,6 +103,7 @@ fn miss_at(
 fn tangent_burn_time_s(mission: &Mission) -> f64 {
     mission
         .guidance
+        .laws
         .iter()
         .zip(&mission.vehicle.stages)
         .filter(|(law, _)| law.needs_targeting())

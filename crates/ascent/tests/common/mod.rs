@@ -138,13 +138,14 @@ impl Dispersion {
         let engine = &mut m.vehicle.stages[0].engine;
         engine.thrust_n *= self.thrust_factor;
         engine.isp_s *= self.isp_factor;
-        for law in &mut m.guidance {
+        for law in &mut m.guidance.laws {
             if let GuidanceLaw::Peg(PegSettings { vehicle_model, .. }) = law {
                 *vehicle_model = Some(nominal.vehicle.clone());
             }
         }
-        let pitch = m.guidance[0].pitch_over_angle_rad().unwrap();
-        *m.guidance[0].pitch_over_angle_mut().unwrap() = pitch + self.pitch_offset_deg.to_radians();
+        let pitch = m.guidance.laws[0].pitch_over_angle_rad().unwrap();
+        *m.guidance.laws[0].pitch_over_angle_mut().unwrap() =
+            pitch + self.pitch_offset_deg.to_radians();
         m
     }
 }
