@@ -20,6 +20,9 @@ pub enum Outcome {
     /// The guidance law could not steer on (PEG found no converged solution, or a law has no
     /// steering to the target from where the vehicle is); the message says why.
     GuidanceFailed,
+    /// The first stage's thrust on the pad does not exceed the vehicle's weight: the flight
+    /// ends at t = 0 on the ground.
+    NoLiftoff,
 }
 
 impl Outcome {
@@ -30,6 +33,7 @@ impl Outcome {
             Outcome::Impact => "impact",
             Outcome::EndCondition => "end_condition",
             Outcome::GuidanceFailed => "guidance_failed",
+            Outcome::NoLiftoff => "no_liftoff",
         }
     }
 }
@@ -246,9 +250,21 @@ impl Flight {
     }
 }
 
+/// Why a mission cannot fly: the field and the reason.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("invalid mission: `{field}` {reason}")]
+pub struct MissionError {
+    /// The mission's field, as a path (`vehicle.stages[1].dry_mass_kg`).
+    pub field: String,
+    pub reason: String,
+}
+
 /// A flight that could not be computed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum FlightError {
+    /// The mission cannot fly as built (see [`crate::mission::Mission::validate`]).
+    #[error(transparent)]
+    InvalidMission(#[from] MissionError),
     #[error("integration failed in stage {stage} ({phase}): {source}")]
     Integration {
         stage: usize,
@@ -257,7 +273,7 @@ pub enum FlightError {
     },
     #[error(
         "stage {stage} flies `linear_tangent` without coefficients: solve them first \
-         (tangent_targeting::solve_linear_tangent)"
+         (targeting::solve_linear_tangent)"
     )]
     UnsolvedGuidance { stage: usize },
     #[error("stage {stage} ({phase}) reached t = {time_s} s without burnout or cutoff")]

@@ -16,7 +16,6 @@
 
 pub mod aerodynamics;
 pub mod atmosphere;
-pub mod azimuth;
 pub mod body;
 pub mod display;
 pub mod dynamics;
@@ -26,14 +25,15 @@ pub mod guidance;
 pub mod launch;
 pub mod mission;
 pub mod montecarlo;
+pub mod numeric;
 pub mod optimize;
 pub mod orbit;
 pub mod propulsion;
 mod recorder;
 pub mod scenario;
 pub mod sizing;
+pub mod state;
 pub mod summary;
-pub mod tangent_targeting;
 pub mod targeting;
 pub mod trajectory;
 pub mod vehicle;

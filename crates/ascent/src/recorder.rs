@@ -8,10 +8,12 @@
 //! ascent, the whole flight of a vehicle without stages) has its own maximum of dynamic
 //! pressure, [`FlightLog::unpowered_max_q`], and no other peak.
 
-use crate::dynamics::{EquationsOfMotion, STATE_DIM, State};
+use crate::dynamics::EquationsOfMotion;
 use crate::flight::{AeroPeaks, DeltaVBudget, EventKind, FlightEvent};
 use crate::guidance::Phase;
-use crate::trajectory::{GAUSS_LEGENDRE_5, Observables, Sample, golden_section_max};
+use crate::numeric::{GAUSS_LEGENDRE_5, golden_section_max};
+use crate::state::{STATE_DIM, State};
+use crate::trajectory::{Observables, Sample};
 
 /// Resolution of the located maximum of dynamic pressure (s).
 const PEAK_TIME_TOLERANCE_S: f64 = 1e-7;

@@ -6,7 +6,7 @@ use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressFinish, ProgressStyle};
 
-use ascent::tangent_targeting::solve_linear_tangent;
+use ascent::targeting::solve_linear_tangent;
 
 use crate::args::ScenarioArgs;
 use crate::{Failure, output, text};
@@ -66,8 +66,8 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         print!("{}", text::summary(&mission, &flight, &summary));
         println!(
             "Body {}, atmosphere {}{}",
-            mission.body.name,
-            mission.atmosphere.name(),
+            mission.environment.body.name,
+            mission.environment.atmosphere.name(),
             if scenario.atmosphere.is_none() {
                 " (the body's own)"
             } else {

@@ -149,6 +149,7 @@ fn flight_outcomes() -> Vec<Outcome> {
         Outcome::Impact,
         Outcome::EndCondition,
         Outcome::GuidanceFailed,
+        Outcome::NoLiftoff,
     ];
     for o in all {
         match o {
@@ -156,7 +157,8 @@ fn flight_outcomes() -> Vec<Outcome> {
             | Outcome::PropellantExhausted
             | Outcome::Impact
             | Outcome::EndCondition
-            | Outcome::GuidanceFailed => {}
+            | Outcome::GuidanceFailed
+            | Outcome::NoLiftoff => {}
         }
     }
     all.to_vec()

@@ -11,4 +11,5 @@ mod plot;
 mod run_figures;
 mod run_output;
 mod size;
+mod surface;
 mod target_sweep;

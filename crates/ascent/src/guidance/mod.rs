@@ -17,9 +17,9 @@ use ode::Direction;
 use serde::Serialize;
 
 use crate::body::Body;
-use crate::dynamics::State;
 use crate::launch::LaunchFrame;
 use crate::orbit::TargetOrbit;
+use crate::state::State;
 use crate::vehicle::{Stage, Vehicle};
 
 pub use linear_tangent::{LinearTangent, LinearTangentSettings, TangentCoefficients, TangentEpoch};
@@ -229,7 +229,7 @@ impl GuidanceLaw {
     }
 
     /// Whether the law still needs its coefficients solved by targeting
-    /// ([`crate::tangent_targeting::solve_linear_tangent`]).
+    /// ([`crate::targeting::solve_linear_tangent`]).
     pub fn needs_targeting(&self) -> bool {
         matches!(self, GuidanceLaw::LinearTangent(s) if s.coefficients.is_none())
     }

@@ -46,11 +46,12 @@ pub enum RunOutcome {
 
 impl RunOutcome {
     /// Every outcome, in the order reports list them.
-    pub const ALL: [RunOutcome; 7] = [
+    pub const ALL: [RunOutcome; 8] = [
         RunOutcome::Flight(Outcome::Orbit),
         RunOutcome::Flight(Outcome::PropellantExhausted),
         RunOutcome::Flight(Outcome::Impact),
         RunOutcome::Flight(Outcome::GuidanceFailed),
+        RunOutcome::Flight(Outcome::NoLiftoff),
         RunOutcome::StepLimit,
         RunOutcome::IntegrationError,
         RunOutcome::InvalidInputs,

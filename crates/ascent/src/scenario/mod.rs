@@ -6,10 +6,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::azimuth::LaunchAzimuth;
 use crate::guidance::{GuidanceLaw, ThrottleLimits};
-use crate::launch::InitialCondition;
-use crate::mission::Mission;
+use crate::launch::{InitialCondition, LaunchAzimuth};
+use crate::mission::{Environment, Mission, MissionGuidance, RunSettings};
 use crate::vehicle::Vehicle;
 
 mod atmosphere;
@@ -195,22 +194,28 @@ impl Scenario {
         check_throttle_limits_can_act(&throttle_limits, &vehicle)?;
         let mission = Mission {
             name: self.name.clone(),
-            body,
-            atmosphere,
-            density_scale: 1.0,
-            engine_failures: Vec::new(),
-            launch,
-            launch_azimuth,
-            initial,
-            target,
+            environment: Environment {
+                body,
+                atmosphere,
+                density_scale: 1.0,
+                launch,
+                launch_azimuth,
+                initial,
+            },
             vehicle,
-            guidance,
-            throttle_limits,
-            integrator,
-            standard_gravity_m_s2: g0,
-            output_step_s,
-            coast_until_s,
-            end,
+            guidance: MissionGuidance {
+                laws: guidance,
+                throttle_limits,
+                target,
+            },
+            run: RunSettings {
+                integrator,
+                standard_gravity_m_s2: g0,
+                output_step_s,
+                coast_until_s,
+                end,
+                engine_failures: Vec::new(),
+            },
         };
         self.to_dispersions(&mission)?;
         Ok(mission)

@@ -4,11 +4,11 @@
 
 use crate::common;
 
-use ascent::dynamics::State;
 use ascent::guidance::peg::plan::BurnPlan;
 use ascent::guidance::peg::solver::{self, CutoffTarget, FreeRange};
 use ascent::guidance::{GuidanceLaw, ThrottleLimits};
 use ascent::launch::LaunchFrame;
+use ascent::state::State;
 use ascent::{Outcome, Scenario};
 use common::*;
 use nalgebra::Vector3;
@@ -113,7 +113,7 @@ fn peg_reaches_the_seed_orbit_within_one_percent_of_the_optimum() {
 fn peg_and_the_upfg_rule_both_reach_orbit_and_transversality_costs_less() {
     let mut m = mission(SEED_PEG);
     let nominal = fly(&m);
-    for law in &mut m.guidance {
+    for law in &mut m.guidance.laws {
         if let GuidanceLaw::Peg(s) = law {
             s.free_range = FreeRange::Upfg;
         }
@@ -166,7 +166,7 @@ fn peg_within_a_g_limit_still_reaches_the_orbit() {
     // absorbs the difference.
     let mut m = mission(SEED_PEG);
     m.vehicle.stages[0].engine.min_throttle = 0.5;
-    m.throttle_limits = ThrottleLimits {
+    m.guidance.throttle_limits = ThrottleLimits {
         max_g_load: Some(1.2),
         max_dynamic_pressure_pa: None,
     };
@@ -193,10 +193,10 @@ fn peg_inserts_at_the_periapsis_of_an_elliptical_target() {
         "{summary:?}"
     );
     let (mu, r_p) = (
-        mission.body.gm_m3_s2,
-        mission.body.equatorial_radius_m + 200e3,
+        mission.environment.body.gm_m3_s2,
+        mission.environment.body.equatorial_radius_m + 200e3,
     );
-    let a = mission.body.equatorial_radius_m + 250e3;
+    let a = mission.environment.body.equatorial_radius_m + 250e3;
     let v_p = (mu * (2.0 / r_p - 1.0 / a)).sqrt();
     assert!((summary.seco_speed_m_s.unwrap() - v_p).abs() < 0.01);
     // A circular target costs less.
@@ -240,8 +240,8 @@ fn peg_reaches_orbit_from_every_lift_off_program_and_azimuth_of_a_long_first_sta
                 let mut apoapses = Vec::new();
                 for nudge_deg in [0.0, 0.01] {
                     let mut m = nominal.clone();
-                    m.launch.azimuth_rad = (azimuth_deg + nudge_deg).to_radians();
-                    let GuidanceLaw::Peg(settings) = &mut m.guidance[0] else {
+                    m.environment.launch.azimuth_rad = (azimuth_deg + nudge_deg).to_radians();
+                    let GuidanceLaw::Peg(settings) = &mut m.guidance.laws[0] else {
                         panic!("stage 1 flies PEG");
                     };
                     let liftoff = settings.liftoff.as_mut().unwrap();
@@ -348,7 +348,8 @@ fn the_seed_law_with_no_steering_to_the_target_fails_by_name() {
         "{}",
         flight.message
     );
-    let v_circular = (m.body.gm_m3_s2 / (m.body.equatorial_radius_m + 5e6)).sqrt();
+    let v_circular =
+        (m.environment.body.gm_m3_s2 / (m.environment.body.equatorial_radius_m + 5e6)).sqrt();
     assert!(flight.message.contains(&format!("{v_circular:.1} m/s")));
 }
 
@@ -361,7 +362,7 @@ fn peg_under_a_g_limit_freezes_for_its_own_time_to_go_and_inserts_on_target() {
     let mut m = mission(SEED_PEG);
     m.vehicle.stages[0].engine.min_throttle = 0.4;
     m.vehicle.stages[1].engine.min_throttle = 0.5;
-    m.throttle_limits = ThrottleLimits {
+    m.guidance.throttle_limits = ThrottleLimits {
         max_g_load: Some(0.6),
         max_dynamic_pressure_pa: None,
     };
@@ -401,7 +402,7 @@ fn peg_on_stage_2_alone_converges_from_every_meco_of_the_seed_pitch_range() {
     // reach, PEG reaches it; where not (the steepest and flattest starts), it says by how much
     // it is short and burns to depletion, never flying an unconverged iterate.
     let mut m = Scenario::seed().to_mission().unwrap();
-    m.guidance[1] = GuidanceLaw::Peg(ascent::guidance::PegSettings {
+    m.guidance.laws[1] = GuidanceLaw::Peg(ascent::guidance::PegSettings {
         cycle_s: 1.0,
         terminal_freeze_s: 10.0,
         free_range: FreeRange::Transversality,
@@ -410,7 +411,7 @@ fn peg_on_stage_2_alone_converges_from_every_meco_of_the_seed_pitch_range() {
     });
     let (mut reached, mut short) = (0, 0);
     for pitch_deg in [3.0_f64, 3.5, 4.0, 4.35, 5.0, 5.5, 6.0, 6.5] {
-        *m.guidance[0].pitch_over_angle_mut().unwrap() = pitch_deg.to_radians();
+        *m.guidance.laws[0].pitch_over_angle_mut().unwrap() = pitch_deg.to_radians();
         let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
         let notes = guidance_notes(&flight);
         let s = flight.summary(&m);
@@ -442,8 +443,8 @@ fn a_solution_handed_across_staging_starts_the_next_stage_warm() {
     let meco = flight.meco.as_ref().unwrap().state;
     let frame = m.launch_frame();
     let target = CutoffTarget::Insertion {
-        radius_m: m.target.radius_m(&m.body),
-        speed_m_s: m.target.insertion_speed_m_s(&m.body),
+        radius_m: m.guidance.target.radius_m(&m.environment.body),
+        speed_m_s: m.guidance.target.insertion_speed_m_s(&m.environment.body),
         flight_path_angle_rad: 0.0,
         plane_normal: frame.plane_normal(),
     };
@@ -451,7 +452,7 @@ fn a_solution_handed_across_staging_starts_the_next_stage_warm() {
     let solve = |stage: usize, state: &State, previous: Option<&solver::PegSolution>| {
         let plan = BurnPlan::from_vehicle(&m.vehicle, stage, state.m);
         let s = solver::solve(
-            &m.body,
+            &m.environment.body,
             &target,
             &plan,
             FreeRange::Transversality,

@@ -164,7 +164,10 @@ fn seed_trajectory_is_pinned_to_1e_9() {
     assert_rel("final air speed", end.air_speed_m_s, 3196.700535775562, 0.0);
     let s100 = at(100.0);
     let (r100, v100) = (cases[0].1, cases[0].2);
-    let rho = mission.atmosphere.density_kg_m3(s100.altitude_m);
+    let rho = mission
+        .environment
+        .atmosphere
+        .density_kg_m3(s100.altitude_m);
     assert_rel(
         "dynamic pressure at 100 s from the pinned state",
         s100.dynamic_pressure_pa,

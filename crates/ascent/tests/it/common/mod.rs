@@ -4,10 +4,11 @@
 #![allow(dead_code)]
 
 use ascent::body::{Body, GravityModel};
-use ascent::dynamics::{EquationsOfMotion, State};
+use ascent::dynamics::EquationsOfMotion;
 use ascent::guidance::{FlightContext, Guidance, Phase, Steering, Transition};
 use ascent::guidance::{GuidanceLaw, PegSettings};
 use ascent::propulsion::Engine;
+use ascent::state::State;
 use ascent::vehicle::{Stage, Vehicle};
 use ascent::{FlyOptions, Mission, Scenario, Summary};
 use nalgebra::{Matrix2, Vector2, Vector3};
@@ -138,13 +139,14 @@ impl Dispersion {
         let engine = &mut m.vehicle.stages[0].engine;
         engine.thrust_n *= self.thrust_factor;
         engine.isp_s *= self.isp_factor;
-        for law in &mut m.guidance {
+        for law in &mut m.guidance.laws {
             if let GuidanceLaw::Peg(PegSettings { vehicle_model, .. }) = law {
                 *vehicle_model = Some(nominal.vehicle.clone());
             }
         }
-        let pitch = m.guidance[0].pitch_over_angle_rad().unwrap();
-        *m.guidance[0].pitch_over_angle_mut().unwrap() = pitch + self.pitch_offset_deg.to_radians();
+        let pitch = m.guidance.laws[0].pitch_over_angle_rad().unwrap();
+        *m.guidance.laws[0].pitch_over_angle_mut().unwrap() =
+            pitch + self.pitch_offset_deg.to_radians();
         m
     }
 }
