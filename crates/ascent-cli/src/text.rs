@@ -116,15 +116,7 @@ fn orbit_section(s: &Summary) -> Option<Section> {
 
 /// The powered ascent: launch, guidance events, MECO and the peaks.
 fn ascent_section(s: &Summary) -> Section {
-    let mut rows = vec![Row::text(
-        "launch site",
-        format!(
-            "{} deg, {} deg, azimuth {} deg",
-            Fixed(s.launch_latitude_deg, 4),
-            Fixed(s.launch_longitude_deg, 4),
-            Fixed(s.launch_azimuth_deg, 4)
-        ),
-    )];
+    let mut rows = vec![launch_site_row(s)];
     if let Some(a) = s.analytic_azimuth_deg {
         rows.push(Row::text(
             "azimuth refined from",
@@ -184,6 +176,27 @@ fn ascent_section(s: &Summary) -> Section {
         title: "Ascent",
         rows,
     }
+}
+
+/// A vehicle that never left the pad: where it stood (the message gives thrust and weight).
+fn pad_section(s: &Summary) -> Section {
+    Section {
+        title: "On the pad",
+        rows: vec![launch_site_row(s)],
+    }
+}
+
+/// The launch site and the azimuth flown.
+fn launch_site_row(s: &Summary) -> Row {
+    Row::text(
+        "launch site",
+        format!(
+            "{} deg, {} deg, azimuth {} deg",
+            Fixed(s.launch_latitude_deg, 4),
+            Fixed(s.launch_longitude_deg, 4),
+            Fixed(s.launch_azimuth_deg, 4)
+        ),
+    )
 }
 
 /// The flight of a vehicle without stages: where it started and ended, its max Q.
@@ -264,6 +277,8 @@ pub fn summary(mission: &Mission, flight: &Flight, s: &Summary) -> String {
     let mut sections: Vec<Section> = orbit_section(s).into_iter().collect();
     sections.push(if mission.vehicle.stages.is_empty() {
         unpowered_section(s)
+    } else if s.outcome == Outcome::NoLiftoff {
+        pad_section(s)
     } else {
         ascent_section(s)
     });
@@ -282,6 +297,7 @@ mod tests {
     use super::*;
     use ascent::FlyOptions;
     use ascent::Scenario;
+    use ascent::scenario::SEED_SCENARIO_TOML;
 
     fn text_of(scenario: &Scenario) -> String {
         let mission = scenario.to_mission().unwrap();
@@ -312,6 +328,24 @@ mod tests {
             assert!(text.contains(line), "{line:?} missing from\n{text}");
         }
         assert!(!text.contains("max Q after the ascent"));
+    }
+
+    #[test]
+    fn a_vehicle_that_cannot_lift_off_prints_no_ascent() {
+        // Stage 1 at 1 kN a engine: thrust-to-weight 0.016 on the pad.
+        let toml = SEED_SCENARIO_TOML.replacen("thrust_n = 110100.0", "thrust_n = 1000.0", 1);
+        let text = text_of(&Scenario::from_toml(&toml).unwrap());
+        assert!(text.contains("ascent: seed (no_liftoff)"), "{text}");
+        assert!(text.contains("ignition on the pad (no lift-off)"), "{text}");
+        for absent in [
+            "Orbit at cutoff",
+            "MECO",
+            "g-load",
+            "dynamic pressure",
+            "  lift-off",
+        ] {
+            assert!(!text.contains(absent), "{absent:?} in\n{text}");
+        }
     }
 
     #[test]

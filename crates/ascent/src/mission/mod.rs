@@ -330,6 +330,10 @@ impl Flyer<'_> {
         let last = self.log.samples.last().cloned();
         let termination = match (end, &seco, &last) {
             (SegmentEnd::NoLiftoff { thrust_n, weight_n }, _, _) => {
+                // The engines lit, the vehicle stayed: the timeline's first event says so.
+                if let Some(first) = self.log.events.first_mut() {
+                    first.label = "ignition on the pad (no lift-off)".to_string();
+                }
                 Termination::NoLiftoff { thrust_n, weight_n }
             }
             (SegmentEnd::Cutoff, Some(sample), _) => {
