@@ -167,4 +167,91 @@ mod tests {
         // Retrograde about z: r × v = −r v ẑ.
         assert!((o.inclination_rad - std::f64::consts::PI).abs() < 1e-15);
     }
+
+    #[test]
+    fn period_with_mars_mu_matches_kepler_and_phobos() {
+        // 200 km circular orbit of the seed's Mars: T = 2π a / v_circ with v_circ = √(μ/a),
+        // the same period written without a³/μ (6547.54 s).
+        let gm = 4.28283e13_f64;
+        let a = 3396.19e3 + 200e3;
+        let v = (gm / a).sqrt();
+        let o = Orbit::from_state(gm, &Vector3::new(a, 0.0, 0.0), &Vector3::new(0.0, v, 0.0));
+        let expected = 2.0 * std::f64::consts::PI * a / v;
+        assert!(
+            (o.period_s(gm) - expected).abs() < 1e-9 * expected,
+            "{} vs {expected}",
+            o.period_s(gm)
+        );
+        assert!((o.period_s(gm) - 6547.54).abs() < 0.01);
+        // Phobos: a = 9376 km, sidereal period 0.31891023 d = 27 553.8 s (NASA Mars fact
+        // sheet); the rounded a and Phobos' e = 0.0151 leave 0.04 %.
+        let a = 9376e3;
+        let v = (gm / a).sqrt();
+        let o = Orbit::from_state(gm, &Vector3::new(0.0, 0.0, a), &Vector3::new(v, 0.0, 0.0));
+        let published = 0.318_910_23 * 86_400.0;
+        assert!(
+            (o.period_s(gm) - published).abs() < 1e-3 * published,
+            "{}",
+            o.period_s(gm)
+        );
+        // An escape orbit has no period.
+        let o = Orbit::from_state(
+            gm,
+            &Vector3::new(a, 0.0, 0.0),
+            &Vector3::new(0.0, 1.2 * v, 0.0),
+        );
+        // Just bound: a = r / (2 − 1.2²) by vis-viva.
+        let a_bound = a / (2.0 - 1.44);
+        let t_bound = 2.0 * std::f64::consts::PI * a_bound / (gm / a_bound).sqrt();
+        assert!((o.period_s(gm) - t_bound).abs() < 1e-9 * t_bound);
+        let o = Orbit::from_state(
+            gm,
+            &Vector3::new(a, 0.0, 0.0),
+            &Vector3::new(0.0, 2.0 * v, 0.0),
+        );
+        assert!(o.semi_major_axis_m < 0.0);
+        assert_eq!(o.period_s(gm), f64::INFINITY);
+    }
+
+    /// A circular orbit through the node at right ascension `node` with inclination `inc`.
+    fn inclined(gm: f64, r: f64, inc: f64, node: f64) -> Orbit {
+        let v = (gm / r).sqrt();
+        let (sn, cn) = node.sin_cos();
+        let (si, ci) = inc.sin_cos();
+        Orbit::from_state(
+            gm,
+            &Vector3::new(r * cn, r * sn, 0.0),
+            &Vector3::new(-v * sn * ci, v * cn * ci, v * si),
+        )
+    }
+
+    #[test]
+    fn node_threshold_is_relative_to_the_angular_momentum() {
+        // For r = R x̂, v ∝ (0, cos i, sin i): |h_xy| / |h| = sin i, so the "equatorial, no node"
+        // cut 1e-12 |h| falls between i = 0.5e-12 and 2e-12 rad, whatever the scale of h.
+        for (gm, r) in [
+            (1.0, 1.0),
+            (4.28283e13, 3596.19e3),
+            (3.986004418e14, 4.2164e7),
+        ] {
+            let above = inclined(gm, r, 2e-12, 0.0);
+            assert_eq!(above.ascending_node_rad, Some(0.0), "gm = {gm}");
+            let below = inclined(gm, r, 0.5e-12, 0.0);
+            assert_eq!(below.ascending_node_rad, None, "gm = {gm}");
+            let equatorial = inclined(gm, r, 0.0, 0.0);
+            assert_eq!(equatorial.ascending_node_rad, None);
+        }
+    }
+
+    #[test]
+    fn node_and_inclination_of_inclined_orbits() {
+        // The state at the ascending node: the node is its right ascension, in [0, 2π).
+        let gm = 4.28283e13;
+        for (inc, node) in [(0.3, 1.0), (1.2, 4.0), (2.5, 5.5), (0.1, 3.0)] {
+            let o = inclined(gm, 3596.19e3, inc, node);
+            let got = o.ascending_node_rad.unwrap();
+            assert!((got - node).abs() < 1e-13, "{got} vs {node}");
+            assert!((o.inclination_rad - inc).abs() < 1e-13);
+        }
+    }
 }

@@ -114,4 +114,62 @@ mod tests {
         assert!((r - 0.3).abs() <= 2e-12, "{r}");
         assert!(r >= 0.3);
     }
+
+    /// Runs `brent` on `g` over [a, b] and returns the root and the number of evaluations.
+    fn counted(g: impl Fn(f64) -> f64, a: f64, b: f64, xtol: f64) -> (f64, usize) {
+        let mut n = 0;
+        let r = brent(
+            |x| {
+                n += 1;
+                g(x)
+            },
+            a,
+            b,
+            g(a),
+            g(b),
+            xtol,
+        );
+        (r, n)
+    }
+
+    #[test]
+    fn converges_superlinearly_on_smooth_functions() {
+        // Bisection halves the bracket per evaluation: log2(width / xtol) evaluations, 41 for
+        // a width of 2 to 1e-12, 51 to the last bits of 2^(1/3). Brent's interpolation steps
+        // converge superlinearly on a smooth function (about 6 to 10 evaluations here); a step
+        // that falls back to bisection needs the bisection count.
+        let cases: [(&dyn Fn(f64) -> f64, f64, f64, f64); 4] = [
+            (&|x: f64| x * x * x - 2.0, 0.0, 2.0, 2f64.cbrt()),
+            (&|x: f64| x.cos() - x, 0.0, 1.0, 0.739_085_133_215_160_6),
+            (&|x: f64| x.exp() - 10.0, 0.0, 5.0, 10f64.ln()),
+            // Decreasing through the root.
+            (&|x: f64| 1.0 - x * x, 0.0, 3.0, 1.0),
+        ];
+        for (g, a, b, root) in cases {
+            for xtol in [1e-12, 0.0] {
+                let (r, n) = counted(g, a, b, xtol);
+                let tol = xtol + 4.0 * f64::EPSILON * root;
+                assert!((r - root).abs() <= tol, "{r} vs {root}");
+                let bisection = ((b - a) / tol).log2().ceil() as usize;
+                assert!(
+                    n <= 12,
+                    "{n} evaluations for root {root} (bisection: {bisection})"
+                );
+                assert!(3 * n < bisection, "{n} vs {bisection}");
+            }
+        }
+    }
+
+    #[test]
+    fn steep_step_terminates_with_bisection_count() {
+        // No interpolation helps on a step: bisection's count (40 here), not the 200 cap.
+        let g = |x: f64| if x < 0.3 { -1.0 } else { 1.0 };
+        let (r, n) = counted(g, 0.0, 1.0, 1e-12);
+        assert!((r - 0.3).abs() <= 2e-12);
+        let bisection = (1.0 / 1e-12_f64).log2().ceil() as usize;
+        assert!(
+            n <= bisection + 2,
+            "{n} evaluations (bisection: {bisection})"
+        );
+    }
 }

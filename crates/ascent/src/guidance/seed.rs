@@ -293,3 +293,273 @@ impl Guidance for SeedExplicit {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Scenario;
+    use crate::mission::Mission;
+
+    fn seed_mission() -> Mission {
+        Scenario::seed().to_mission().unwrap()
+    }
+
+    fn context<'a>(
+        m: &'a Mission,
+        frame: &'a crate::launch::LaunchFrame,
+        stage_index: usize,
+    ) -> FlightContext<'a> {
+        FlightContext {
+            body: &m.body,
+            launch: frame,
+            target: &m.target,
+            vehicle: &m.vehicle,
+            stage_index,
+            ignition_time_s: 0.0,
+        }
+    }
+
+    /// A state `height_m` above the pad with a ground-relative speed of 100 m/s at `angle_rad`
+    /// from the vertical, towards downrange.
+    fn stage1_state(ctx: &FlightContext, height_m: f64, angle_rad: f64) -> State {
+        let launch = ctx.launch;
+        let r = launch.site_position + height_m * launch.up;
+        let (s, c) = angle_rad.sin_cos();
+        let v =
+            ctx.body.surface_velocity_below(&r) + 100.0 * (s * launch.downrange + c * launch.up);
+        State { r, v, m: 90e3 }
+    }
+
+    #[test]
+    fn ground_angle_is_measured_from_the_vertical() {
+        let m = seed_mission();
+        let frame = m.launch_frame();
+        let ctx = context(&m, &frame, 0);
+        for angle in [0.01_f64, 0.3, 1.2] {
+            let got = ground_angle_from_vertical(&stage1_state(&ctx, 1000.0, angle), &ctx);
+            // At 1 km the vertical through the vehicle is the pad's to 1e-15: the angle is the one
+            // built in.
+            assert!((got - angle).abs() < 1e-12, "{got} vs {angle}");
+        }
+        // At rest with the surface (the pad): straight up, angle 0.
+        let pad = stage1_state(&ctx, 0.0, 0.0);
+        let at_rest = State {
+            v: ctx.body.surface_velocity_below(&pad.r),
+            ..pad
+        };
+        assert_eq!(ground_angle_from_vertical(&at_rest, &ctx), 0.0);
+    }
+
+    #[test]
+    fn stage_start_past_the_pitch_angle_goes_straight_to_the_gravity_turn() {
+        // The seed's precedence: a state already `pitch` or more from the vertical turns at
+        // once, even above the vertical-rise height (which alone would mean the pitch-over).
+        let m = seed_mission();
+        let frame = m.launch_frame();
+        let ctx = context(&m, &frame, 0);
+        let pitch = 0.1;
+        let cases = [
+            // (height above the pad, angle from the vertical, phase after start)
+            (1000.0, 0.3, Phase::GravityTurn),
+            (50.0, 0.3, Phase::GravityTurn),
+            (1000.0, 0.05, Phase::PitchOver),
+            (50.0, 0.05, Phase::VerticalRise),
+        ];
+        for (height, angle, phase) in cases {
+            let state = stage1_state(&ctx, height, angle);
+            let mut law = SeedGravityTurn::new(pitch, 100.0);
+            assert_eq!(law.start(0.0, &state, &ctx), Transition::Continue);
+            assert_eq!(law.phase(), phase, "height {height}, angle {angle}");
+            let dir = law.steer(0.0, &state, &ctx).direction;
+            let expected = match phase {
+                Phase::GravityTurn => {
+                    (state.v - ctx.body.surface_velocity_below(&state.r)).normalize()
+                }
+                Phase::PitchOver => pitch.sin() * frame.downrange + pitch.cos() * frame.up,
+                _ => frame.up,
+            };
+            assert!((dir - expected).norm() < 1e-15, "{phase:?}");
+            // The latched mode has only the events that can still end it.
+            let n = match phase {
+                Phase::VerticalRise => 2,
+                Phase::PitchOver => 1,
+                _ => 0,
+            };
+            assert_eq!(law.events().len(), n);
+        }
+        // In the gravity turn a start (after another transition) keeps it, whatever the state.
+        let mut law = SeedGravityTurn::new(pitch, 100.0);
+        law.start(0.0, &stage1_state(&ctx, 1000.0, 0.3), &ctx);
+        law.start(0.0, &stage1_state(&ctx, 50.0, 0.0), &ctx);
+        assert_eq!(law.phase(), Phase::GravityTurn);
+    }
+
+    #[test]
+    fn stage_start_exactly_at_the_thresholds_latches_them() {
+        // "angle ≥ pitch" and "altitude ≥ rise": equality counts, as in the seed's conditions.
+        let m = seed_mission();
+        let frame = m.launch_frame();
+        let ctx = context(&m, &frame, 0);
+        let state = stage1_state(&ctx, 1000.0, 0.3);
+        let mut law = SeedGravityTurn::new(ground_angle_from_vertical(&state, &ctx), 5000.0);
+        law.start(0.0, &state, &ctx);
+        assert_eq!(law.phase(), Phase::GravityTurn);
+        let state = stage1_state(&ctx, 1000.0, 0.01);
+        let mut law = SeedGravityTurn::new(0.1, m.body.altitude_m(&state.r));
+        law.start(0.0, &state, &ctx);
+        assert_eq!(law.phase(), Phase::PitchOver);
+    }
+
+    #[test]
+    fn stage1_events_switch_modes() {
+        let m = seed_mission();
+        let frame = m.launch_frame();
+        let ctx = context(&m, &frame, 0);
+        let pitch = 0.1;
+        let mut law = SeedGravityTurn::new(pitch, 100.0);
+        let state = stage1_state(&ctx, 150.0, 0.05);
+        // Event 0: the angle from the vertical less the pitch; event 1: altitude less the rise.
+        let angle = ground_angle_from_vertical(&state, &ctx);
+        assert!((law.event_value(0, 0.0, &state, &ctx) - (angle - pitch)).abs() < 1e-15);
+        let h = m.body.altitude_m(&state.r);
+        assert!((law.event_value(1, 0.0, &state, &ctx) - (h - 100.0)).abs() < 1e-9);
+        law.on_event(1, 0.0, &state, &ctx);
+        assert_eq!(law.phase(), Phase::PitchOver);
+        assert!((law.event_value(0, 0.0, &state, &ctx) - (angle - pitch)).abs() < 1e-15);
+        law.on_event(0, 0.0, &state, &ctx);
+        assert_eq!(law.phase(), Phase::GravityTurn);
+        // From the vertical rise, event 0 goes straight to the gravity turn.
+        let mut law = SeedGravityTurn::new(pitch, 100.0);
+        law.on_event(0, 0.0, &state, &ctx);
+        assert_eq!(law.phase(), Phase::GravityTurn);
+    }
+
+    #[test]
+    fn chi_is_the_angle_of_p2_over_p1() {
+        // (p1, p2) = (1, √3): χ = 60°; (−1, 0): 180°; (0, −2): −90°; (3, 4): atan(4/3) = 53.13°.
+        let terms = |p1: f64, p2: f64| ExplicitTerms {
+            time_to_go_s: 1.0,
+            p1,
+            p2,
+        };
+        let deg = |x: f64| x.to_degrees();
+        assert!((deg(terms(1.0, 3f64.sqrt()).chi_rad()) - 60.0).abs() < 1e-12);
+        assert!((deg(terms(-1.0, 0.0).chi_rad()) - 180.0).abs() < 1e-12);
+        assert!((deg(terms(0.0, -2.0).chi_rad()) + 90.0).abs() < 1e-12);
+        assert!((deg(terms(3.0, 4.0).chi_rad()) - 53.130_102_354_155_98).abs() < 1e-12);
+    }
+
+    /// A stage-2 state at `altitude_m` above the equatorial radius, horizontal, downrange, at
+    /// `speed` inertial, with the seed's stage-2 ignition mass.
+    fn stage2_state(ctx: &FlightContext, altitude_m: f64, speed: f64) -> State {
+        let r = (ctx.body.equatorial_radius_m + altitude_m) * ctx.launch.up;
+        let v = speed * downrange_horizontal(&r, ctx);
+        State {
+            r,
+            v,
+            m: ctx.vehicle.ignition_mass_kg(1),
+        }
+    }
+
+    #[test]
+    fn explicit_terms_at_a_hand_worked_state() {
+        // At 100 km, horizontal, 500 m/s below the 200 km circular speed:
+        // q = 500 / v_e, p = 1 − e^(−q), Dt = p v_e m / F, p1 = v_e p, p2 = −g Dt + C (Dr / Dt)
+        // (w = 0, Dw = 0), C = (q − p) / (q − p − q p / 2).
+        let m = seed_mission();
+        let frame = m.launch_frame();
+        let ctx = context(&m, &frame, 1);
+        let v_des = (4.28283e13_f64 / (3396.19e3 + 200e3)).sqrt();
+        let state = stage2_state(&ctx, 100e3, v_des - 500.0);
+        let ve = 465.5_f64 * 9.806; // the seed's g0
+        let (mass, thrust) = (state.m, 2.0 * 110_100.0); // two RL-10B-2
+        let q = 500.0 / ve;
+        let p = 1.0 - (-q).exp();
+        let dt = p * ve * mass / thrust;
+        let c = (q - p) / (q - p - q * p / 2.0);
+        let g0 = 4.28283e13 / (3396.19e3_f64 * 3396.19e3);
+        let p2 = g0 * dt + c * (100e3 / dt);
+        let law = SeedExplicit::new(30.0);
+        let t = law.terms(&state, &ctx);
+        assert!(
+            (t.time_to_go_s - dt).abs() < 1e-6 * dt,
+            "{} vs {dt}",
+            t.time_to_go_s
+        );
+        assert!((t.p1 - ve * p).abs() < 1e-6 * ve * p);
+        assert!((t.p2 - p2).abs() < 1e-6 * p2, "{} vs {p2}", t.p2);
+        assert!((t.chi_rad() - p2.atan2(ve * p)).abs() < 1e-6);
+        // The steering is cos χ horizontal + sin χ up.
+        let dir = law.steer(0.0, &state, &ctx).direction;
+        let chi = p2.atan2(ve * p);
+        let expected = chi.cos() * downrange_horizontal(&state.r, &ctx) + chi.sin() * frame.up;
+        assert!((dir - expected).norm() < 1e-6);
+    }
+
+    #[test]
+    fn stage2_starting_under_the_freeze_or_at_zero_time_to_go() {
+        // Time-to-go Dt ≈ (v_des − u) m / F for a small speed deficit: a deficit of F/m · 5 s
+        // starts 5 s from cutoff, under the 30 s freeze: terminal phase at once, no altitude
+        // gain. A deficit of zero is Dt = 0: cutoff at ignition; a surplus (Dt < 0) too.
+        let m = seed_mission();
+        let frame = m.launch_frame();
+        let ctx = context(&m, &frame, 1);
+        let v_des = m.target.speed_m_s(&m.body);
+        let accel = 2.0 * 110_100.0 / 42_982.0; // two RL-10B-2 on 42,982 kg
+        let freeze = 30.0;
+
+        let mut law = SeedExplicit::new(freeze);
+        let state = stage2_state(&ctx, 100e3, v_des - 5.0 * accel);
+        let dt = law.terms(&state, &ctx).time_to_go_s;
+        assert!((dt - 5.0).abs() < 0.05, "{dt}");
+        assert_eq!(law.start(0.0, &state, &ctx), Transition::Continue);
+        assert_eq!(law.phase(), Phase::TerminalGuidance);
+        // Terminal: C = 0, so p2 = Dw − g Dt = g0 Dt (horizontal flight).
+        let g0 = m.body.surface_gravity_m_s2();
+        let p2 = law.terms(&state, &ctx).p2;
+        assert!((p2 - g0 * dt).abs() < 1e-9 * p2, "{p2} vs {}", g0 * dt);
+        // Its events: the energy reaching the target's, and Dt reaching zero.
+        assert!((law.event_value(1, 0.0, &state, &ctx) - dt).abs() < 1e-12);
+        assert_eq!(
+            law.event_value(0, 0.0, &state, &ctx),
+            ctx.energy_past_target_j_kg(&state)
+        );
+        assert_eq!(law.on_event(1, 0.0, &state, &ctx), Transition::Cutoff);
+
+        // Just above the freeze: the explicit phase, with the altitude gain.
+        let mut law = SeedExplicit::new(freeze);
+        let state = stage2_state(&ctx, 100e3, v_des - 31.0 * accel);
+        assert_eq!(law.start(0.0, &state, &ctx), Transition::Continue);
+        assert_eq!(law.phase(), Phase::ExplicitGuidance);
+        let dt = law.terms(&state, &ctx).time_to_go_s;
+        assert!(dt > freeze && dt < 32.0, "{dt}");
+        assert!((law.event_value(1, 0.0, &state, &ctx) - (dt - freeze)).abs() < 1e-12);
+        assert_eq!(law.on_event(1, 0.0, &state, &ctx), Transition::Continue);
+        assert_eq!(law.phase(), Phase::TerminalGuidance);
+        // The explicit phase's cutoff event cuts off.
+        let mut law = SeedExplicit::new(freeze);
+        assert_eq!(law.on_event(0, 0.0, &state, &ctx), Transition::Cutoff);
+
+        // Zero and negative time-to-go below the target energy: cutoff at ignition.
+        for speed in [v_des, v_des + 10.0] {
+            let state = stage2_state(&ctx, 100e3, speed);
+            assert!(ctx.energy_past_target_j_kg(&state) < 0.0);
+            let mut law = SeedExplicit::new(freeze);
+            assert!(law.terms(&state, &ctx).time_to_go_s <= 0.0);
+            assert_eq!(law.start(0.0, &state, &ctx), Transition::Cutoff);
+        }
+        // Zero freeze: Dt = 0 is not under it; explicit, and no cutoff yet.
+        let state = stage2_state(&ctx, 100e3, v_des);
+        let mut law = SeedExplicit::new(0.0);
+        assert_eq!(law.start(0.0, &state, &ctx), Transition::Continue);
+        assert_eq!(law.phase(), Phase::ExplicitGuidance);
+        // Past the target energy: cutoff at ignition, even far from Dt = 0.
+        let state = stage2_state(&ctx, 1000e3, v_des - 500.0);
+        assert!(ctx.energy_past_target_j_kg(&state) > 0.0);
+        assert!(SeedExplicit::new(freeze).terms(&state, &ctx).time_to_go_s > 60.0);
+        assert_eq!(
+            SeedExplicit::new(freeze).start(0.0, &state, &ctx),
+            Transition::Cutoff
+        );
+    }
+}
