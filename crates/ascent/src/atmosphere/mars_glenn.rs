@@ -124,4 +124,40 @@ mod tests {
         assert!(open.air(at[1] - 1.0).temperature_k > 0.0);
         assert_eq!(open.air(at[1] + 1e-6).density_kg_m3, 0.0);
     }
+
+    #[test]
+    fn glenn_pressure_and_speed_of_sound() {
+        // h = 3 km (lower branch): T = −31 − 2.994 = −33.994 °C = 239.106 K,
+        // p = 699 e^(−0.27) = 533.602 Pa, a = √(1.29 · 192.1 · 239.106) = 243.4186 m/s.
+        let air = MarsGlenn::SEED.air(3000.0);
+        assert!((air.temperature_k - 239.106).abs() < 1e-9);
+        assert!((air.pressure_pa - 533.602_266_5).abs() < 1e-6);
+        assert!((air.speed_of_sound_m_s - 243.418_608_1).abs() < 1e-6);
+        // h = 20 km (upper branch): T = 205.3 K, a = 225.5553 m/s.
+        let air = MarsGlenn::SEED.air(20e3);
+        assert!((air.speed_of_sound_m_s - 225.555_287_5).abs() < 1e-6);
+        // Above the cut: vacuum (no pressure either), but still a temperature.
+        let air = MarsGlenn::SEED.air(150e3);
+        assert_eq!(air.pressure_pa, 0.0);
+        assert_eq!(air.density_kg_m3, 0.0);
+        // Without the cut, above the clamp: 0 K, no sound.
+        let open = MarsGlenn {
+            vacuum_above_m: None,
+        };
+        assert_eq!(open.air(120e3).speed_of_sound_m_s, 0.0);
+        assert!(open.air(120e3).pressure_pa > 0.0);
+    }
+
+    #[test]
+    fn glenn_cut_at_a_jump_is_listed_once() {
+        // A vacuum cut at the branch altitude: one discontinuity, not the same one twice.
+        let cut = MarsGlenn {
+            vacuum_above_m: Some(7000.0),
+        };
+        assert_eq!(cut.discontinuities_m(), vec![7000.0]);
+        let low = MarsGlenn {
+            vacuum_above_m: Some(5000.0),
+        };
+        assert_eq!(low.discontinuities_m(), vec![5000.0]);
+    }
 }
