@@ -254,4 +254,43 @@ mod tests {
             assert!((o.inclination_rad - inc).abs() < 1e-13);
         }
     }
+
+    #[test]
+    fn target_orbit_figures() {
+        // The seed's Mars (μ = 4.28283e13, R = 3396.19 km), 200 km circular: r = 3596.19 km,
+        // v = √(μ/r) = 3450.993 m/s, a = r, ε = −μ/(2r).
+        let body = Body::mars_seed();
+        let circular = TargetOrbit::circular(200e3);
+        let r = 3596.19e3;
+        assert_eq!(circular.radius_m(&body), r);
+        assert_eq!(circular.semi_major_axis_m(&body), r);
+        assert!((circular.speed_m_s(&body) - 3450.993_2).abs() < 1e-4);
+        assert_eq!(
+            circular.insertion_speed_m_s(&body),
+            circular.speed_m_s(&body)
+        );
+        assert!((circular.energy_j_kg(&body) + 4.28283e13 / (2.0 * r)).abs() < 1e-6);
+        // 200 × 1000 km: a = R + 600 km = 3996.19 km; at periapsis v_p = √(μ (2/r_p − 1/a)),
+        // the same as √(μ/a · (1+e)/(1−e)) with e = (r_a − r_p)/(r_a + r_p) = 0.1001...
+        let ellipse = TargetOrbit {
+            apoapsis_altitude_m: Some(1000e3),
+            ..TargetOrbit::circular(200e3)
+        };
+        let a = 3996.19e3;
+        assert_eq!(ellipse.semi_major_axis_m(&body), a);
+        let (rp, ra) = (r, 4396.19e3);
+        let e = (ra - rp) / (ra + rp);
+        let vp = (4.28283e13 / a * (1.0 + e) / (1.0 - e)).sqrt();
+        assert!((ellipse.insertion_speed_m_s(&body) - vp).abs() < 1e-9 * vp);
+        assert!((ellipse.energy_j_kg(&body) + 4.28283e13 / (2.0 * a)).abs() < 1e-6);
+        // A state at that periapsis has the target's elements.
+        let o = Orbit::from_state(
+            body.gm_m3_s2,
+            &Vector3::new(rp, 0.0, 0.0),
+            &Vector3::new(0.0, vp, 0.0),
+        );
+        assert!((o.semi_major_axis_m - a).abs() < 1e-6 * a);
+        assert!((o.apoapsis_radius_m - ra).abs() < 1e-6 * ra);
+        assert!((o.periapsis_radius_m - rp).abs() < 1e-6 * rp);
+    }
 }
