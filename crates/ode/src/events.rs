@@ -172,4 +172,19 @@ mod tests {
             "{n} evaluations (bisection: {bisection})"
         );
     }
+
+    #[test]
+    fn secant_is_exact_on_a_linear_function() {
+        // On g = 10 (x − r) the first interpolation (a secant) lands on the root: one or two
+        // evaluations, from either end and in either direction of the bracket. Keeping the
+        // better end as the iterate is what makes it so; without it the count grows to 3–10.
+        for r in [0.0105, 0.3, 0.77, 0.999] {
+            let g = |x: f64| 10.0 * (x - r);
+            for (a, b, xtol) in [(0.0, 1.0, 1e-12), (1.0, 0.0, 0.0)] {
+                let (x, n) = counted(g, a, b, xtol);
+                assert!((x - r).abs() <= 1e-12 + 4.0 * f64::EPSILON, "{x} vs {r}");
+                assert!(n <= 2, "{n} evaluations for the root {r} on [{a}, {b}]");
+            }
+        }
+    }
 }
