@@ -187,4 +187,19 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn inverse_quadratic_step_is_exact_on_a_quadratic_inverse() {
+        // g = √x − c has the inverse x = (y + c)², quadratic in y: once three points are known
+        // the inverse quadratic interpolation lands on the root, 3 to 5 evaluations in all.
+        // Without that step (the secant or bisection instead) it takes 5 to 10.
+        for c in [0.3, 0.6, 0.85] {
+            let g = |x: f64| x.sqrt() - c;
+            for (a, b) in [(0.0, 1.0), (1.0, 0.0), (0.01, 4.0)] {
+                let (x, n) = counted(g, a, b, 1e-12);
+                assert!((x - c * c).abs() <= 1e-12, "{x} vs {}", c * c);
+                assert!(n <= 5, "{n} evaluations for c = {c} on [{a}, {b}]");
+            }
+        }
+    }
 }
