@@ -264,7 +264,7 @@ mod tests {
         let r = 3596.19e3;
         assert_eq!(circular.radius_m(&body), r);
         assert_eq!(circular.semi_major_axis_m(&body), r);
-        assert!((circular.speed_m_s(&body) - 3450.993_2).abs() < 1e-4);
+        assert!((circular.speed_m_s(&body) - 3450.9932).abs() < 1e-4);
         assert_eq!(
             circular.insertion_speed_m_s(&body),
             circular.speed_m_s(&body)

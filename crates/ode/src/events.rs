@@ -138,7 +138,9 @@ mod tests {
         // a width of 2 to 1e-12, 51 to the last bits of 2^(1/3). Brent's interpolation steps
         // converge superlinearly on a smooth function (about 6 to 10 evaluations here); a step
         // that falls back to bisection needs the bisection count.
-        let cases: [(&dyn Fn(f64) -> f64, f64, f64, f64); 4] = [
+        // (g, bracket start, bracket end, root)
+        type Case<'a> = (&'a dyn Fn(f64) -> f64, f64, f64, f64);
+        let cases: [Case; 4] = [
             (&|x: f64| x * x * x - 2.0, 0.0, 2.0, 2f64.cbrt()),
             (&|x: f64| x.cos() - x, 0.0, 1.0, 0.739_085_133_215_160_6),
             (&|x: f64| x.exp() - 10.0, 0.0, 5.0, 10f64.ln()),
