@@ -114,4 +114,94 @@ mod tests {
         assert!((r - 0.3).abs() <= 2e-12, "{r}");
         assert!(r >= 0.3);
     }
+
+    /// Runs `brent` on `g` over [a, b] and returns the root and the number of evaluations.
+    fn counted(g: impl Fn(f64) -> f64, a: f64, b: f64, xtol: f64) -> (f64, usize) {
+        let mut n = 0;
+        let r = brent(
+            |x| {
+                n += 1;
+                g(x)
+            },
+            a,
+            b,
+            g(a),
+            g(b),
+            xtol,
+        );
+        (r, n)
+    }
+
+    #[test]
+    fn converges_superlinearly_on_smooth_functions() {
+        // Bisection halves the bracket per evaluation: log2(width / xtol) evaluations, 41 for
+        // a width of 2 to 1e-12, 51 to the last bits of 2^(1/3). Brent's interpolation steps
+        // converge superlinearly on a smooth function (about 6 to 10 evaluations here); a step
+        // that falls back to bisection needs the bisection count.
+        // (g, bracket start, bracket end, root)
+        type Case<'a> = (&'a dyn Fn(f64) -> f64, f64, f64, f64);
+        let cases: [Case; 4] = [
+            (&|x: f64| x * x * x - 2.0, 0.0, 2.0, 2f64.cbrt()),
+            (&|x: f64| x.cos() - x, 0.0, 1.0, 0.739_085_133_215_160_6),
+            (&|x: f64| x.exp() - 10.0, 0.0, 5.0, 10f64.ln()),
+            // Decreasing through the root.
+            (&|x: f64| 1.0 - x * x, 0.0, 3.0, 1.0),
+        ];
+        for (g, a, b, root) in cases {
+            for xtol in [1e-12, 0.0] {
+                let (r, n) = counted(g, a, b, xtol);
+                let tol = xtol + 4.0 * f64::EPSILON * root;
+                assert!((r - root).abs() <= tol, "{r} vs {root}");
+                let bisection = ((b - a) / tol).log2().ceil() as usize;
+                assert!(
+                    n <= 12,
+                    "{n} evaluations for root {root} (bisection: {bisection})"
+                );
+                assert!(3 * n < bisection, "{n} vs {bisection}");
+            }
+        }
+    }
+
+    #[test]
+    fn steep_step_terminates_with_bisection_count() {
+        // No interpolation helps on a step: bisection's count (40 here), not the 200 cap.
+        let g = |x: f64| if x < 0.3 { -1.0 } else { 1.0 };
+        let (r, n) = counted(g, 0.0, 1.0, 1e-12);
+        assert!((r - 0.3).abs() <= 2e-12);
+        let bisection = (1.0 / 1e-12_f64).log2().ceil() as usize;
+        assert!(
+            n <= bisection + 2,
+            "{n} evaluations (bisection: {bisection})"
+        );
+    }
+
+    #[test]
+    fn secant_is_exact_on_a_linear_function() {
+        // On g = 10 (x − r) the first interpolation (a secant) lands on the root: one or two
+        // evaluations, from either end and in either direction of the bracket. Keeping the
+        // better end as the iterate is what makes it so; without it the count grows to 3–10.
+        for r in [0.0105, 0.3, 0.77, 0.999] {
+            let g = |x: f64| 10.0 * (x - r);
+            for (a, b, xtol) in [(0.0, 1.0, 1e-12), (1.0, 0.0, 0.0)] {
+                let (x, n) = counted(g, a, b, xtol);
+                assert!((x - r).abs() <= 1e-12 + 4.0 * f64::EPSILON, "{x} vs {r}");
+                assert!(n <= 2, "{n} evaluations for the root {r} on [{a}, {b}]");
+            }
+        }
+    }
+
+    #[test]
+    fn inverse_quadratic_step_is_exact_on_a_quadratic_inverse() {
+        // g = √x − c has the inverse x = (y + c)², quadratic in y: once three points are known
+        // the inverse quadratic interpolation lands on the root, 3 to 5 evaluations in all.
+        // Without that step (the secant or bisection instead) it takes 5 to 10.
+        for c in [0.3, 0.6, 0.85] {
+            let g = |x: f64| x.sqrt() - c;
+            for (a, b) in [(0.0, 1.0), (1.0, 0.0), (0.01, 4.0)] {
+                let (x, n) = counted(g, a, b, 1e-12);
+                assert!((x - c * c).abs() <= 1e-12, "{x} vs {}", c * c);
+                assert!(n <= 5, "{n} evaluations for c = {c} on [{a}, {b}]");
+            }
+        }
+    }
 }
