@@ -18,7 +18,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(mut mission) = scenario.to_mission() else {
         return;
     };
-    mission.integrator.max_steps = mission.integrator.max_steps.min(MAX_STEPS);
+    mission.run.integrator.max_steps = mission.run.integrator.max_steps.min(MAX_STEPS);
     // Summary only: no samples, stop at cutoff.
     if let Ok(flight) = mission.fly(&ascent::FlyOptions::SUMMARY_ONLY) {
         let _ = flight.summary(&mission);

@@ -258,8 +258,8 @@ impl Guidance for SeedExplicit {
             return Transition::Cutoff;
         }
         let time_to_go = self.terms(state, ctx).time_to_go_s;
-        if t == ctx.ignition_time_s && time_to_go <= 0.0 {
-            // Dt = p (τ − t) with p = 1 − e^(−Du/v_e) is not positive when the horizontal
+        if t == ctx.ignition_time_s && time_to_go < 0.0 {
+            // Dt = p (τ − t) with p = 1 − e^(−Du/v_e) is negative when the horizontal
             // speed is already past the target's: the law would thrust backwards, and cutting
             // off at once would burn nothing. It has no steering to this target from here.
             let r_hat = state.r.normalize();
@@ -346,9 +346,9 @@ mod tests {
         stage_index: usize,
     ) -> FlightContext<'a> {
         FlightContext {
-            body: &m.body,
+            body: &m.environment.body,
             launch: frame,
-            target: &m.target,
+            target: &m.guidance.target,
             vehicle: &m.vehicle,
             stage_index,
             ignition_time_s: 0.0,
@@ -441,7 +441,7 @@ mod tests {
         law.start(0.0, &state, &ctx);
         assert_eq!(law.phase(), Phase::GravityTurn);
         let state = stage1_state(&ctx, 1000.0, 0.01);
-        let mut law = SeedGravityTurn::new(0.1, m.body.altitude_m(&state.r));
+        let mut law = SeedGravityTurn::new(0.1, m.environment.body.altitude_m(&state.r));
         law.start(0.0, &state, &ctx);
         assert_eq!(law.phase(), Phase::PitchOver);
     }
@@ -457,7 +457,7 @@ mod tests {
         // Event 0: the angle from the vertical less the pitch; event 1: altitude less the rise.
         let angle = ground_angle_from_vertical(&state, &ctx);
         assert!((law.event_value(0, 0.0, &state, &ctx) - (angle - pitch)).abs() < 1e-15);
-        let h = m.body.altitude_m(&state.r);
+        let h = m.environment.body.altitude_m(&state.r);
         assert!((law.event_value(1, 0.0, &state, &ctx) - (h - 100.0)).abs() < 1e-9);
         law.on_event(1, 0.0, &state, &ctx);
         assert_eq!(law.phase(), Phase::PitchOver);
@@ -540,7 +540,7 @@ mod tests {
         let m = seed_mission();
         let frame = m.launch_frame();
         let ctx = context(&m, &frame, 1);
-        let v_des = m.target.speed_m_s(&m.body);
+        let v_des = m.guidance.target.speed_m_s(&m.environment.body);
         let accel = 2.0 * 110_100.0 / 42_982.0; // two RL-10B-2 on 42,982 kg
         let freeze = 30.0;
 
@@ -551,7 +551,7 @@ mod tests {
         assert_eq!(law.start(0.0, &state, &ctx), Transition::Continue);
         assert_eq!(law.phase(), Phase::TerminalGuidance);
         // Terminal: C = 0, so p2 = Dw − g Dt = g0 Dt (horizontal flight).
-        let g0 = m.body.surface_gravity_m_s2();
+        let g0 = m.environment.body.surface_gravity_m_s2();
         let p2 = law.terms(&state, &ctx).p2;
         assert!((p2 - g0 * dt).abs() < 1e-9 * p2, "{p2} vs {}", g0 * dt);
         // Its events: the energy reaching the target's, and Dt reaching zero.
@@ -576,14 +576,21 @@ mod tests {
         let mut law = SeedExplicit::new(freeze);
         assert_eq!(law.on_event(0, 0.0, &state, &ctx), Transition::Cutoff);
 
-        // Zero and negative time-to-go below the target energy: cutoff at ignition.
-        for speed in [v_des, v_des + 10.0] {
-            let state = stage2_state(&ctx, 100e3, speed);
-            assert!(ctx.energy_past_target_j_kg(&state) < 0.0);
-            let mut law = SeedExplicit::new(freeze);
-            assert!(law.terms(&state, &ctx).time_to_go_s <= 0.0);
-            assert_eq!(law.start(0.0, &state, &ctx), Transition::Cutoff);
-        }
+        // Zero time-to-go below the target energy, under the freeze: cutoff at ignition.
+        let state = stage2_state(&ctx, 100e3, v_des);
+        assert!(ctx.energy_past_target_j_kg(&state) < 0.0);
+        let mut law = SeedExplicit::new(freeze);
+        assert!(law.terms(&state, &ctx).time_to_go_s.abs() < 1e-9);
+        assert_eq!(law.start(0.0, &state, &ctx), Transition::Cutoff);
+        // Negative time-to-go: the law has no steering to the target (it would thrust
+        // backwards), so it fails at ignition and says why.
+        let state = stage2_state(&ctx, 100e3, v_des + 10.0);
+        assert!(ctx.energy_past_target_j_kg(&state) < 0.0);
+        let mut law = SeedExplicit::new(freeze);
+        assert!(law.terms(&state, &ctx).time_to_go_s < 0.0);
+        assert_eq!(law.start(0.0, &state, &ctx), Transition::Fail);
+        let notes = law.take_notes();
+        assert!(notes[0].contains("no steering to the target"), "{notes:?}");
         // Zero freeze: Dt = 0 is not under it; explicit, and no cutoff yet.
         let state = stage2_state(&ctx, 100e3, v_des);
         let mut law = SeedExplicit::new(0.0);

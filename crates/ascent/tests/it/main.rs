@@ -4,6 +4,7 @@
 mod aerodynamics;
 mod bad_input;
 mod common;
+mod fuzz_regressions;
 mod j2_coast;
 mod jezero;
 mod linear_tangent;
@@ -13,6 +14,7 @@ mod nesc_checkcases;
 mod optimal_ascent;
 mod peg;
 mod pitch_table;
+mod properties;
 mod seed_pinned;
 mod seed_reference;
 mod surface;

@@ -20,13 +20,15 @@ const SURFACE_TOLERANCE_M: f64 = 1e-6;
 /// to rounding, and its state is then recomputed by a fresh step to that time, which agrees with
 /// the dense output to the integrator's tolerance: a few times the tolerance times the radius.
 fn impact_tolerance_m(mission: &ascent::Mission) -> f64 {
-    10.0 * mission.integrator.rtol.max(mission.integrator.atol) * mission.body.equatorial_radius_m
+    10.0 * mission.run.integrator.rtol.max(mission.run.integrator.atol)
+        * mission.environment.body.equatorial_radius_m
 }
 
 /// A perturbation of the seed vehicle (two RL-10B-2 stages, seed laws) that stays valid: the
 /// ranges keep every stage's dry mass positive (burn time × mass flow below the stage's share
-/// of the stack) and the pad thrust-to-weight above 1.05. A vehicle that cannot lift off is a
-/// case of its own (the `no_liftoff` outcome is still to come), so none is generated here.
+/// of the stack). Stage 1's thrust ranges from 0.3 to 1.1 times the seed's, so the pad
+/// thrust-to-weight spans about 0.53 to 1.96 (the seed's is 1.78): about a quarter of the
+/// vehicles cannot lift off.
 #[derive(Clone, Debug)]
 struct Variant {
     pitch_deg: f64,
@@ -48,7 +50,7 @@ fn variant() -> impl Strategy<Value = Variant> {
     (
         (
             3.5..6.5f64,
-            0.9..1.1f64,
+            0.3..1.1f64,
             0.9..1.05f64,
             0.9..1.0f64,
             0.95..1.0f64,
@@ -204,15 +206,22 @@ proptest! {
         let text = v.toml();
         let scenario = Scenario::from_toml(&text).unwrap();
         let mission = scenario.to_mission().unwrap_or_else(|e| panic!("{e}\n{text}"));
-        // The pad thrust-to-weight of the generated vehicle, as the strategy promises.
-        let weight = mission.vehicle.ignition_mass_kg(0) * mission.body.surface_gravity_m_s2();
-        prop_assert!(mission.vehicle.stages[0].thrust_n() / weight > 1.05);
         let flight = mission
             .fly(&FlyOptions {
                 record_step_s: Some(5.0),
                 coast_until_s: Some(1500.0),
             })
             .unwrap_or_else(|e| panic!("{e}\n{text}"));
+        // A vehicle lifts off exactly when its pad thrust exceeds its weight (away from the
+        // edge, where the pad's centripetal relief of 0.2 % decides).
+        let weight = mission.vehicle.ignition_mass_kg(0) * mission.environment.body.surface_gravity_m_s2();
+        let thrust_to_weight = mission.vehicle.stages[0].thrust_n() / weight;
+        if thrust_to_weight < 0.99 {
+            prop_assert_eq!(flight.outcome, Outcome::NoLiftoff);
+            prop_assert!(flight.samples.iter().all(|s| s.time_s == 0.0));
+        } else if thrust_to_weight > 1.01 {
+            prop_assert!(flight.outcome != Outcome::NoLiftoff);
+        }
 
         // Samples and events in time order.
         for pair in flight.samples.windows(2) {
@@ -318,7 +327,7 @@ proptest! {
     ) {
         let text = coast_scenario(altitude_km, north, east, down, latitude_deg);
         let mission = Scenario::from_toml(&text).unwrap().to_mission().unwrap();
-        let gm = mission.body.gm_m3_s2;
+        let gm = mission.environment.body.gm_m3_s2;
         let flight = mission.fly(&mission.full_run()).unwrap();
         let energy = |s: &ascent::trajectory::Sample| {
             0.5 * s.state.v.norm_squared() - gm / s.state.r.norm()
@@ -340,4 +349,29 @@ proptest! {
             prop_assert_eq!(s.state.m, 1000.0);
         }
     }
+}
+
+/// The strategy does generate both sides of lift-off (so the no-lift-off branch above is
+/// exercised): of 64 drawn vehicles, some cannot leave the pad and most can.
+#[test]
+fn the_generated_vehicles_fall_on_both_sides_of_lift_off() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    let mut runner = TestRunner::new(config(64));
+    let (mut below, mut above) = (0, 0);
+    for _ in 0..64 {
+        let v = variant().new_tree(&mut runner).unwrap().current();
+        let mission = Scenario::from_toml(&v.toml())
+            .unwrap()
+            .to_mission()
+            .unwrap();
+        let weight =
+            mission.vehicle.ignition_mass_kg(0) * mission.environment.body.surface_gravity_m_s2();
+        if mission.vehicle.stages[0].thrust_n() / weight < 1.0 {
+            below += 1;
+        } else {
+            above += 1;
+        }
+    }
+    assert!(below >= 5 && above >= 32, "{below} below, {above} above");
 }

@@ -44,7 +44,7 @@ fn run(data: &[u8]) -> End {
         let Ok(mut mission) = scenario.to_mission() else {
             return End::Invalid;
         };
-        mission.integrator.max_steps = mission.integrator.max_steps.min(MAX_STEPS);
+        mission.run.integrator.max_steps = mission.run.integrator.max_steps.min(MAX_STEPS);
         match mission.fly(&FlyOptions::SUMMARY_ONLY) {
             Err(_) => End::FlightError,
             Ok(flight) => {
