@@ -33,20 +33,25 @@ fn data_dir() -> PathBuf {
 /// The fuzz target's pipeline on `data`, checked: no panic, within the bound, every summary
 /// figure finite.
 fn run(data: &[u8]) -> End {
+    run_within(data, TIME_BOUND).0
+}
+
+/// As [`run`], within `bound`; also the flight's outcome name when it flew.
+fn run_within(data: &[u8], bound: Duration) -> (End, Option<&'static str>) {
     let start = Instant::now();
     let end = std::panic::catch_unwind(|| {
         let Ok(text) = std::str::from_utf8(data) else {
-            return End::NotUtf8;
+            return (End::NotUtf8, None);
         };
         let Ok(scenario) = Scenario::from_toml(text) else {
-            return End::Parse;
+            return (End::Parse, None);
         };
         let Ok(mut mission) = scenario.to_mission() else {
-            return End::Invalid;
+            return (End::Invalid, None);
         };
         mission.run.integrator.max_steps = mission.run.integrator.max_steps.min(MAX_STEPS);
         match mission.fly(&FlyOptions::SUMMARY_ONLY) {
-            Err(_) => End::FlightError,
+            Err(_) => (End::FlightError, None),
             Ok(flight) => {
                 let summary = flight.summary(&mission);
                 let value = toml::Value::try_from(&summary).expect("a summary serialises");
@@ -60,25 +65,38 @@ fn run(data: &[u8]) -> End {
                         assert!(x.is_finite(), "{key} = {x}");
                     }
                 }
-                End::Flown
+                (End::Flown, Some(flight.outcome.name()))
             }
         }
     })
     .unwrap_or_else(|_| panic!("the pipeline panicked"));
     let took = start.elapsed();
-    assert!(took < TIME_BOUND, "took {took:?}");
+    assert!(took < bound, "took {took:?}");
     end
 }
 
-#[allow(dead_code)] // until a finding is kept
-fn finding(name: &str) -> End {
+/// A kept finding through the pipeline, within `bound`.
+fn finding(name: &str, bound: Duration) -> (End, Option<&'static str>) {
     let path = data_dir().join(name);
     let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    run(&data)
+    run_within(&data, bound)
 }
 
 /// Every file kept in `tests/data/fuzz/`, each of which has its test below.
-const FINDINGS: &[&str] = &[];
+const FINDINGS: &[&str] = &["peg-unconverged-cold-starts.toml"];
+
+/// The fuzzer's one finding (a 10 s time-out in its instrumented build): PEG from lift-off
+/// towards a target 8.9 km/s away with 2.3 km/s in the stages (a 28° pitch-over, a 111 N
+/// second stage). Every cycle tries the warm start and four cold starts of up to 30 Newton
+/// iterations (7 predictions each), none converges, and after 10 cycles the flight ends as
+/// `guidance_failed` at 16 s: about 10⁴ predictions, 5.3 s in a release build. Bounded, and
+/// said so (docs/limits.md); the bound here is the documented cost with a margin.
+#[test]
+fn peg_that_cannot_converge_from_lift_off_fails_within_its_bound() {
+    let (end, outcome) = finding("peg-unconverged-cold-starts.toml", Duration::from_secs(30));
+    assert_eq!(end, End::Flown);
+    assert_eq!(outcome, Some("guidance_failed"));
+}
 
 #[test]
 fn every_kept_finding_has_its_test() {
