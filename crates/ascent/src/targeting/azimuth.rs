@@ -6,9 +6,6 @@
 //! estimate a bracket is widened until the inclination error at cutoff changes sign, then
 //! Brent's root finder (argmin's `BrentRoot`) solves it on the exact simulation.
 
-use argmin::core::Executor;
-use argmin::solver::brent::BrentRoot;
-
 use crate::flight::{Flight, FlightError};
 use crate::launch::{AzimuthBranch, LaunchAzimuth};
 use crate::mission::Mission;
@@ -121,15 +118,9 @@ impl Mission {
                     });
                 }
             };
-            let solver = BrentRoot::new(a, b, AZIMUTH_TOLERANCE_RAD);
-            let result = Executor::new(Goal(error), solver)
-                .configure(|state| state.max_iters(100))
-                .run()
-                .map_err(|e| AzimuthError::Solver(e.to_string()))?;
-            result
-                .state()
-                .best_param
-                .ok_or_else(|| AzimuthError::Solver("no best point".to_string()))?
+            Goal(error)
+                .root(a, b, AZIMUTH_TOLERANCE_RAD, 100)
+                .map_err(AzimuthError::Solver)?
         };
         let mut mission = self.with_azimuth(azimuth_rad.rem_euclid(std::f64::consts::TAU));
         mission.environment.launch_azimuth = LaunchAzimuth::Refined {

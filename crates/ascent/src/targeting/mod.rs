@@ -23,7 +23,8 @@ pub mod tangent;
 use std::cell::Cell;
 use std::fmt::Display;
 
-use argmin::core::CostFunction;
+use argmin::core::{CostFunction, Executor};
+use argmin::solver::brent::BrentRoot;
 
 use crate::flight::{Flight, FlightError};
 use crate::mission::{FlyOptions, Mission};
@@ -99,5 +100,24 @@ where
 
     fn cost(&self, value: &f64) -> Result<f64, argmin::core::Error> {
         (self.0)(*value).map_err(|e| argmin::core::Error::msg(e.to_string()))
+    }
+}
+
+impl<F, E> Goal<F>
+where
+    F: Fn(f64) -> Result<f64, E>,
+    E: Display,
+{
+    /// The parameter in [`lo`, `hi`] at which the goal's miss is zero, located by argmin's
+    /// `BrentRoot` to `tolerance` in at most `max_iters` flights; the solver's failure in words.
+    pub fn root(self, lo: f64, hi: f64, tolerance: f64, max_iters: u64) -> Result<f64, String> {
+        let result = Executor::new(self, BrentRoot::new(lo, hi, tolerance))
+            .configure(|state| state.max_iters(max_iters))
+            .run()
+            .map_err(|e| e.to_string())?;
+        result
+            .state()
+            .best_param
+            .ok_or_else(|| "no root found".to_string())
     }
 }

@@ -14,7 +14,7 @@
 //! the interior optimum and the edges.
 
 use argmin::core::Executor;
-use argmin::solver::brent::{BrentOpt, BrentRoot};
+use argmin::solver::brent::BrentOpt;
 
 use crate::flight::{Flight, FlightError, Outcome};
 use crate::guidance::GuidanceLaw;
@@ -144,15 +144,9 @@ impl PitchFlights<'_> {
     fn edge(&self, a: f64, b: f64) -> Result<f64, TargetingError> {
         let margin =
             Goal(|pitch_rad: f64| Ok::<_, TargetingError>(self.margin_m(&self.fly(pitch_rad)?)));
-        let solver = BrentRoot::new(a.min(b), a.max(b), EDGE_PITCH_TOLERANCE_RAD);
-        let result = Executor::new(margin, solver)
-            .configure(|state| state.max_iters(200))
-            .run()
-            .map_err(|e| TargetingError::Solver(e.to_string()))?;
-        result
-            .state()
-            .best_param
-            .ok_or_else(|| TargetingError::Solver("no constraint edge".to_string()))
+        margin
+            .root(a.min(b), a.max(b), EDGE_PITCH_TOLERANCE_RAD, 200)
+            .map_err(TargetingError::Solver)
     }
 }
 
