@@ -8,9 +8,11 @@
 //! ascent, the whole flight of a vehicle without stages) has its own maximum of dynamic
 //! pressure, [`FlightLog::unpowered_max_q`], and no other peak.
 
+use nalgebra::Vector3;
+
 use crate::dynamics::EquationsOfMotion;
 use crate::flight::{AeroPeaks, DeltaVBudget, EventKind, FlightEvent};
-use crate::guidance::Phase;
+use crate::guidance::{Phase, Steering};
 use crate::numeric::{GAUSS_LEGENDRE_5, golden_section_max};
 use crate::state::{self, State};
 use crate::trajectory::{Observables, Sample};
@@ -18,7 +20,7 @@ use crate::trajectory::{Observables, Sample};
 /// Resolution of the located maximum of dynamic pressure (s).
 const PEAK_TIME_TOLERANCE_S: f64 = 1e-7;
 
-/// The running maximum of dynamic pressure over one segment, with the steps around it so that
+/// The running maximum of a quantity over a recorder's span, with the steps around it so that
 /// the peak can be placed on the dense output.
 struct PeakTracker<const N: usize> {
     best_value: f64,
@@ -26,6 +28,9 @@ struct PeakTracker<const N: usize> {
     left: Option<ode::DenseStep<N>>,
     right: Option<ode::DenseStep<N>>,
     awaiting_right: bool,
+    /// A step around the best was taken since the peak was last located
+    /// ([`SegmentRecorder::settle`]): it has to be located again, under the law that flew it.
+    fresh: bool,
 }
 
 impl<const N: usize> PeakTracker<N> {
@@ -36,6 +41,7 @@ impl<const N: usize> PeakTracker<N> {
             left: None,
             right: None,
             awaiting_right: true,
+            fresh: false,
         }
     }
 
@@ -46,9 +52,11 @@ impl<const N: usize> PeakTracker<N> {
             self.left = Some(step.clone());
             self.right = None;
             self.awaiting_right = true;
+            self.fresh = true;
         } else if self.awaiting_right {
             self.right = Some(step.clone());
             self.awaiting_right = false;
+            self.fresh = true;
         }
     }
 
@@ -62,6 +70,14 @@ impl<const N: usize> PeakTracker<N> {
             step.eval(t)
         };
         let f = |t: f64| value(t, &State::from_vector(&eval(t)));
+        // Still rising at the end of the last step (a span's call ending on a guidance cycle
+        // while the quantity climbs): on a step the quantity is unimodal, so the golden section
+        // below would end beside that end, lower, and keep it: no search.
+        let end = self.best_time;
+        let before_end = (end - PEAK_TIME_TOLERANCE_S).max(first.t_start());
+        if self.right.is_none() && f(before_end) < f(end) {
+            return Some((end, eval(end)));
+        }
         let (t, v) = golden_section_max(f, first.t_start(), last.t_end(), PEAK_TIME_TOLERANCE_S);
         // The golden section never evaluates the ends: keep the sampled maximum if it is higher.
         let best = if f(self.best_time) > v {
@@ -73,14 +89,17 @@ impl<const N: usize> PeakTracker<N> {
     }
 }
 
-/// Accumulates what one segment contributes: samples, Δv, the g and Q maxima.
+/// Accumulates what one span of the flight contributes: samples, Δv, the g and Q maxima. A
+/// span is one segment, or several integrator calls of one powered phase joined across quiet
+/// guidance cycles; the recorder does not hold the equations of motion (whose law a cycle
+/// changes), each call is given the ones it flies.
 pub(crate) struct SegmentRecorder<'a, const N: usize> {
-    obs: &'a Observables<'a>,
-    eom: &'a EquationsOfMotion<'a>,
+    obs: Observables<'a>,
     stage: usize,
     phase: Phase,
     record_step_s: Option<f64>,
-    segment_start_s: f64,
+    /// The time of the span's last row: its start, or a quiet cycle on the output grid.
+    last_row_s: f64,
     samples: Vec<Sample>,
     /// Whether this segment counts in the Δv budget (everything before cutoff).
     in_budget: bool,
@@ -89,6 +108,10 @@ pub(crate) struct SegmentRecorder<'a, const N: usize> {
     peak: PeakTracker<N>,
     /// Drag, Mach and drag-to-thrust maxima, when drag is on.
     air_peaks: Option<[PeakTracker<N>; 3]>,
+    /// The located maxima of dynamic pressure and of the air loads so far (as samples), each
+    /// made under the law that flew it ([`SegmentRecorder::settle`]).
+    max_q: Option<Sample>,
+    air_maxima: [Option<Sample>; 3],
 }
 
 /// The quantities whose maxima `air_peaks` locates, in its order.
@@ -101,35 +124,74 @@ enum AirPeak {
     DragToThrust,
 }
 
+/// What a sample takes from the equations of motion (so from the guidance law at that
+/// instant): the thrust and steering, and a rigid body's gimbal rates and attitude error. Kept
+/// so that the sample at a guidance cycle can be made with the law before the cycle after the
+/// law has moved on.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Flown {
+    thrust: Option<(Vector3<f64>, Steering)>,
+    /// A controlled rigid body: its gimbal rates.
+    gimbal_rate_rad_s: Option<Option<[f64; 2]>>,
+    attitude_error_rad: Option<f64>,
+}
+
+impl Flown {
+    /// What `eom` flies at `(t, y)`.
+    pub(crate) fn at<const N: usize>(eom: &EquationsOfMotion, t: f64, y: &[f64; N]) -> Flown {
+        let attitude = state::attitude(y).is_some();
+        Flown {
+            thrust: eom.thrust_at(t, y).map(|(f, _, s)| (f, s)),
+            gimbal_rate_rad_s: (attitude && eom.rigid_body.is_some_and(|b| b.control.is_some()))
+                .then(|| eom.gimbal_rates_at(t, y)),
+            attitude_error_rad: if attitude {
+                eom.attitude_error_at(t, y)
+            } else {
+                None
+            },
+        }
+    }
+
+    /// The sample at `(t, y)` of stage `stage` (1-based) in `phase`, as flown so.
+    pub(crate) fn sample<const N: usize>(
+        &self,
+        obs: &Observables,
+        (stage, phase): (usize, Phase),
+        t: f64,
+        y: &[f64; N],
+    ) -> Sample {
+        let state = State::from_vector(y);
+        let mut sample = obs.sample(t, stage, phase, &state, self.thrust);
+        sample.attitude = state::attitude(y).map(|a| {
+            let mut recorded = obs.attitude(&state, &a);
+            if let Some(rate) = self.gimbal_rate_rad_s {
+                recorded.gimbal_rad = state::gimbal_rad(y);
+                recorded.gimbal_rate_rad_s = rate;
+            }
+            recorded.attitude_error_rad = self.attitude_error_rad;
+            recorded
+        });
+        sample
+    }
+}
+
 /// The sample at a state flown under `eom` by stage `stage` (1-based) in `phase`: its thrust
 /// and steering, and the attitude with the gimbal and the attitude error of a rigid body.
 pub(crate) fn sample_at<const N: usize>(
     obs: &Observables,
     eom: &EquationsOfMotion,
-    (stage, phase): (usize, Phase),
+    labels: (usize, Phase),
     t: f64,
     y: &[f64; N],
 ) -> Sample {
-    let state = State::from_vector(y);
-    let thrust = eom.thrust_at(t, y).map(|(f, _, s)| (f, s));
-    let mut sample = obs.sample(t, stage, phase, &state, thrust);
-    sample.attitude = state::attitude(y).map(|a| {
-        let mut recorded = obs.attitude(&state, &a);
-        if eom.rigid_body.is_some_and(|b| b.control.is_some()) {
-            recorded.gimbal_rad = state::gimbal_rad(y);
-            recorded.gimbal_rate_rad_s = eom.gimbal_rates_at(t, y);
-        }
-        recorded.attitude_error_rad = eom.attitude_error_at(t, y);
-        recorded
-    });
-    sample
+    Flown::at(eom, t, y).sample(obs, labels, t, y)
 }
 
 impl<'a, const N: usize> SegmentRecorder<'a, N> {
     /// A recorder for a segment starting at `(t0, y0)` of stage `stage` (1-based).
     pub(crate) fn new(
-        obs: &'a Observables<'a>,
-        eom: &'a EquationsOfMotion<'a>,
+        obs: Observables<'a>,
+        eom: &EquationsOfMotion,
         (stage, phase): (usize, Phase),
         (record_step_s, in_budget): (Option<f64>, bool),
         t0: f64,
@@ -137,34 +199,40 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
     ) -> SegmentRecorder<'a, N> {
         let mut rec = SegmentRecorder {
             obs,
-            eom,
             stage,
             phase,
             record_step_s,
-            segment_start_s: t0,
+            last_row_s: t0,
             samples: Vec::new(),
             in_budget,
             budget: DeltaVBudget::default(),
             max_g: (f64::NEG_INFINITY, t0),
             peak: PeakTracker::new(t0, obs.dynamic_pressure_pa(&State::from_vector(y0))),
             air_peaks: None,
+            max_q: None,
+            air_maxima: Default::default(),
         };
         if eom.drag.is_some() {
             let state = State::from_vector(y0);
             rec.air_peaks =
-                Some(AIR_PEAKS.map(|k| PeakTracker::new(t0, rec.air_peak(k, t0, &state))));
+                Some(AIR_PEAKS.map(|k| PeakTracker::new(t0, rec.air_peak(eom, k, t0, &state))));
         }
-        rec.track_g(t0, y0);
+        rec.track_g(eom, t0, y0);
         rec
     }
 
+    /// The stage and phase this span records.
+    pub(crate) fn labels(&self) -> (usize, Phase) {
+        (self.stage, self.phase)
+    }
+
     /// The value of an air-load quantity at a state.
-    fn air_peak(&self, kind: AirPeak, t: f64, state: &State) -> f64 {
+    fn air_peak(&self, eom: &EquationsOfMotion, kind: AirPeak, t: f64, state: &State) -> f64 {
         let load = self.obs.air_load(state);
         match kind {
             AirPeak::Drag => load.drag.norm(),
             AirPeak::Mach => load.mach.unwrap_or(0.0),
-            AirPeak::DragToThrust => match self.eom.thrust(t, state) {
+            AirPeak::DragToThrust => match eom.thrust(t, state) {
                 Some((force, _, _)) if force.norm() > 0.0 => load.drag.norm() / force.norm(),
                 _ => 0.0,
             },
@@ -172,21 +240,21 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
     }
 
     /// The sample at a state of this segment.
-    pub(crate) fn sample(&self, t: f64, y: &[f64; N]) -> Sample {
-        sample_at(self.obs, self.eom, (self.stage, self.phase), t, y)
+    pub(crate) fn sample(&self, eom: &EquationsOfMotion, t: f64, y: &[f64; N]) -> Sample {
+        sample_at(&self.obs, eom, (self.stage, self.phase), t, y)
     }
 
     /// Records a sample off the output grid (at an atmosphere boundary), when recording.
-    pub(crate) fn push_sample(&mut self, t: f64, y: &[f64; N]) {
+    pub(crate) fn push_sample(&mut self, eom: &EquationsOfMotion, t: f64, y: &[f64; N]) {
         if self.record_step_s.is_some() {
-            let s = self.sample(t, y);
+            let s = self.sample(eom, t, y);
             self.samples.push(s);
         }
     }
 
-    fn track_g(&mut self, t: f64, y: &[f64; N]) {
+    fn track_g(&mut self, eom: &EquationsOfMotion, t: f64, y: &[f64; N]) {
         let state = State::from_vector(y);
-        if let Some((force, _, _)) = self.eom.thrust_at(t, y) {
+        if let Some((force, _, _)) = eom.thrust_at(t, y) {
             let g = force.norm() / state.m / self.obs.standard_gravity_m_s2;
             if g > self.max_g.0 {
                 self.max_g = (g, t);
@@ -195,7 +263,7 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
     }
 
     /// Adds the budget integrands at one quadrature node of weight `dt` (see [`DeltaVBudget`]).
-    fn add_budget(&mut self, t: f64, y: &[f64; N], dt: f64) {
+    fn add_budget(&mut self, eom: &EquationsOfMotion, t: f64, y: &[f64; N], dt: f64) {
         let state = &State::from_vector(y);
         let speed = state.v.norm();
         if speed == 0.0 {
@@ -203,26 +271,26 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
         }
         let v_hat = state.v / speed;
         let b = &mut self.budget;
-        b.gravity_loss_m_s -= dt * self.eom.body.gravity(&state.r).dot(&v_hat);
-        if let Some((force, _, _)) = self.eom.thrust_at(t, y) {
+        b.gravity_loss_m_s -= dt * eom.body.gravity(&state.r).dot(&v_hat);
+        if let Some((force, _, _)) = eom.thrust_at(t, y) {
             let accel = force.norm() / state.m;
             b.ideal_m_s += dt * accel;
             b.steering_loss_m_s += dt * (accel - force.dot(&v_hat) / state.m);
         }
-        if self.eom.drag.is_some() {
-            b.drag_loss_m_s -= dt * self.eom.aero_force_at(t, y).dot(&v_hat) / state.m;
+        if eom.drag.is_some() {
+            b.drag_loss_m_s -= dt * eom.aero_force_at(t, y).dot(&v_hat) / state.m;
         }
     }
 
-    /// Takes one accepted step of the segment.
-    pub(crate) fn on_step(&mut self, step: &ode::DenseStep<N>) {
+    /// Takes one accepted step of the segment, flown under `eom`.
+    pub(crate) fn on_step(&mut self, eom: &EquationsOfMotion, step: &ode::DenseStep<N>) {
         let (t0, t1) = (step.t_start(), step.t_end());
         if let Some(dt) = self.record_step_s {
             let mut k = (t0 / dt).ceil();
             while k * dt < t1 {
                 let t = k * dt;
-                if t > self.segment_start_s {
-                    let s = self.sample(t, &step.eval(t));
+                if t > self.last_row_s {
+                    let s = self.sample(eom, t, &step.eval(t));
                     self.samples.push(s);
                 }
                 k += 1.0;
@@ -232,16 +300,16 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
             let h = t1 - t0;
             for (x, w) in GAUSS_LEGENDRE_5 {
                 let t = t0 + x * h;
-                self.add_budget(t, &step.eval(t), w * h);
+                self.add_budget(eom, t, &step.eval(t), w * h);
             }
         }
         let y1 = step.y_end();
-        self.track_g(t1, &y1);
+        self.track_g(eom, t1, &y1);
         let end = State::from_vector(&y1);
         let q = self.obs.dynamic_pressure_pa(&end);
         self.peak.observe(step, q);
         if self.air_peaks.is_some() {
-            let values = AIR_PEAKS.map(|k| self.air_peak(k, t1, &end));
+            let values = AIR_PEAKS.map(|k| self.air_peak(eom, k, t1, &end));
             if let Some(peaks) = &mut self.air_peaks {
                 for (peak, value) in peaks.iter_mut().zip(values) {
                     peak.observe(step, value);
@@ -250,28 +318,71 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
         }
     }
 
-    /// The located maximum of dynamic pressure of this segment, as a sample.
-    fn max_q_sample(&self) -> Option<Sample> {
-        if self.peak.best_value <= 0.0 {
-            return None;
+    /// Locates the maxima whose steps were taken since the last call, under `eom`, the
+    /// equations (and so the law) that flew those steps, and keeps each if it is the span's
+    /// largest yet. Called at the end of every integrator call of the span, before the law
+    /// moves on: a peak is located once, not once per guidance cycle.
+    pub(crate) fn settle(&mut self, eom: &EquationsOfMotion) {
+        if std::mem::take(&mut self.peak.fresh) && self.peak.best_value > 0.0 {
+            let located = self
+                .peak
+                .locate(|_, s| self.obs.dynamic_pressure_pa(s))
+                .map(|(t, y)| self.sample(eom, t, &y));
+            keep_larger(&mut self.max_q, located, |s| s.dynamic_pressure_pa);
         }
-        let (t, y) = self.peak.locate(|_, s| self.obs.dynamic_pressure_pa(s))?;
-        Some(self.sample(t, &y))
-    }
-
-    /// The located maxima of drag, Mach number and drag-to-thrust ratio of this segment, as
-    /// samples (each `None` where the quantity stayed zero).
-    fn air_peak_samples(&self) -> Option<[Option<Sample>; 3]> {
-        let peaks = self.air_peaks.as_ref()?;
-        let mut out: [Option<Sample>; 3] = Default::default();
-        for ((slot, peak), kind) in out.iter_mut().zip(peaks).zip(AIR_PEAKS) {
-            if peak.best_value > 0.0 {
+        let Some(peaks) = &self.air_peaks else {
+            return;
+        };
+        let mut located: [Option<Sample>; 3] = Default::default();
+        for ((slot, peak), kind) in located.iter_mut().zip(peaks).zip(AIR_PEAKS) {
+            if peak.fresh && peak.best_value > 0.0 {
                 *slot = peak
-                    .locate(|t, s| self.air_peak(kind, t, s))
-                    .map(|(t, y)| self.sample(t, &y));
+                    .locate(|t, s| self.air_peak(eom, kind, t, s))
+                    .map(|(t, y)| self.sample(eom, t, &y));
             }
         }
-        Some(out)
+        if let Some(peaks) = &mut self.air_peaks {
+            for peak in peaks {
+                peak.fresh = false;
+            }
+        }
+        let [drag, mach, ratio] = located;
+        let [max_drag, max_mach, max_ratio] = &mut self.air_maxima;
+        keep_larger(max_drag, drag, |s| s.drag_n);
+        keep_larger(max_mach, mach, |s| s.mach.unwrap_or(0.0));
+        keep_larger(max_ratio, ratio, AeroPeaks::drag_to_thrust);
+    }
+
+    /// Continues the span past a quiet guidance cycle at `(t, y)` (the law changed its
+    /// steering, nothing else): the row there when it is on the output grid, as `before` (the
+    /// law before the cycle) flew it, as a segment ending there would have recorded it; the
+    /// g-load there under `eom`, the new law's; and a peak whose best step ends there starts
+    /// afresh from it, as a new segment's would (its region never spans two laws).
+    pub(crate) fn resume(&mut self, eom: &EquationsOfMotion, t: f64, y: &[f64; N], before: &Flown) {
+        if let Some(dt) = self.record_step_s
+            && (t / dt).ceil() * dt == t
+            && t > self.last_row_s
+        {
+            let row = before.sample(&self.obs, (self.stage, self.phase), t, y);
+            self.samples.push(row);
+            self.last_row_s = t;
+        }
+        self.track_g(eom, t, y);
+        let state = State::from_vector(y);
+        if self.peak.awaiting_right {
+            self.peak = PeakTracker::new(t, self.obs.dynamic_pressure_pa(&state));
+        }
+        if let Some(peaks) = &self.air_peaks {
+            let restart = peaks.each_ref().map(|p| p.awaiting_right);
+            let values = AIR_PEAKS.map(|k| self.air_peak(eom, k, t, &state));
+            if let Some(peaks) = &mut self.air_peaks {
+                for ((peak, value), restart) in peaks.iter_mut().zip(values).zip(restart) {
+                    if restart {
+                        *peak = PeakTracker::new(t, value);
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -315,17 +426,19 @@ impl FlightLog {
         });
     }
 
-    /// Adds a finished segment's record: its peaks count for the ascent when the segment is
-    /// part of it (`in_budget`), else only its dynamic pressure, as the unpowered maximum.
-    pub(crate) fn absorb<const N: usize>(&mut self, rec: SegmentRecorder<N>) {
+    /// Adds a finished span's record, its peaks settled ([`SegmentRecorder::settle`]): its
+    /// peaks count for the ascent when the span is part of it (`in_budget`), else only its
+    /// dynamic pressure, as the unpowered maximum.
+    pub(crate) fn absorb<const N: usize>(&mut self, mut rec: SegmentRecorder<N>) {
         let ascent = rec.in_budget;
         let q_peak = if ascent {
             &mut self.max_q
         } else {
             &mut self.unpowered_max_q
         };
-        keep_larger(q_peak, rec.max_q_sample(), |s| s.dynamic_pressure_pa);
-        if let Some([drag, mach, ratio]) = rec.air_peak_samples() {
+        keep_larger(q_peak, rec.max_q.take(), |s| s.dynamic_pressure_pa);
+        if rec.air_peaks.is_some() {
+            let [drag, mach, ratio] = std::mem::take(&mut rec.air_maxima);
             let aero = self.aero.get_or_insert_with(AeroPeaks::default);
             let (drag, mach, ratio) = if ascent {
                 (drag, mach, ratio)
@@ -340,14 +453,21 @@ impl FlightLog {
                 AeroPeaks::drag_to_thrust,
             );
         }
-        let (b, r) = (&mut self.budget, &rec.budget);
-        b.ideal_m_s += r.ideal_m_s;
-        b.gravity_loss_m_s += r.gravity_loss_m_s;
-        b.steering_loss_m_s += r.steering_loss_m_s;
-        b.drag_loss_m_s += r.drag_loss_m_s;
+        self.fold_budget(&mut rec);
         if ascent && rec.max_g.0.is_finite() && self.max_g.is_none_or(|(g, _)| rec.max_g.0 > g) {
             self.max_g = Some(rec.max_g);
         }
         self.samples.extend(rec.samples);
+    }
+
+    /// Adds the Δv a recorder has integrated since it was last folded, and clears it there. A
+    /// span folds at each quiet guidance cycle, so the flight's sums are added in the order of
+    /// a segment per cycle (the same figures to the bit).
+    pub(crate) fn fold_budget<const N: usize>(&mut self, rec: &mut SegmentRecorder<N>) {
+        let (b, r) = (&mut self.budget, std::mem::take(&mut rec.budget));
+        b.ideal_m_s += r.ideal_m_s;
+        b.gravity_loss_m_s += r.gravity_loss_m_s;
+        b.steering_loss_m_s += r.steering_loss_m_s;
+        b.drag_loss_m_s += r.drag_loss_m_s;
     }
 }

@@ -10,7 +10,7 @@ use crate::dynamics::{EquationsOfMotion, PoweredFlight};
 use crate::flight::{EventKind, FlightError};
 use crate::guidance::{Handover, Phase};
 use crate::launch::LaunchFrame;
-use crate::recorder::{FlightLog, SegmentRecorder};
+use crate::recorder::{FlightLog, Flown, SegmentRecorder};
 use crate::state::{self, State};
 use crate::trajectory::{Observables, Sample};
 
@@ -140,7 +140,62 @@ impl<'a, const N: usize> Flyer<'a, N> {
         in_budget: bool,
         own: &[(Watch, Event<'_, N>)],
     ) -> Result<(SegmentStop, Sample), FlightError> {
-        let (stage, phase) = labels;
+        let mut rec = match self.open(eom, labels, in_budget) {
+            Ok(rec) => rec,
+            Err(end) => return Ok((SegmentStop::Watched(Watch::Impact), *end)),
+        };
+        let watch = self.integrate(&mut rec, eom, t_end, own)?;
+        let end = self.close(rec, &Flown::at(eom, self.t, &self.y));
+        Ok((self.stop(watch, t_end), end))
+    }
+
+    /// Opens a span of the recorder at the current state, its first row unless it continues
+    /// the last (same phase, same state). The surface is a located event in every phase. A
+    /// falling crossing fires only from a positive altitude, so a span that starts on (or a
+    /// rounding error below) the surface going down has already impacted: it ends where it
+    /// starts, `Err` with the sample there.
+    pub(super) fn open(
+        &mut self,
+        eom: &EquationsOfMotion,
+        labels: (usize, Phase),
+        in_budget: bool,
+    ) -> Result<SegmentRecorder<'a, N>, Box<Sample>> {
+        let mut rec = SegmentRecorder::new(
+            self.obs,
+            eom,
+            labels,
+            (self.record_step_s, in_budget),
+            self.t,
+            &self.y,
+        );
+        let start = rec.sample(eom, self.t, &self.y);
+        let continues = self.log.samples.last().is_some_and(|s| {
+            s.time_s == start.time_s && s.phase == start.phase && s.state == start.state
+        });
+        if !continues {
+            self.log.samples.push(start.clone());
+        }
+        if self.descending_on_surface() {
+            rec.settle(eom);
+            self.log.absorb(rec);
+            return Err(Box::new(self.log.samples.last().cloned().unwrap_or(start)));
+        }
+        Ok(rec)
+    }
+
+    /// Integrates from the current state under `eom`, recording into `rec`, until `t_end` or
+    /// the first of the terminal events: burnout, impact and the end conditions, always
+    /// watched, and `own` (a guidance law's, an engine failure). The atmosphere's layer
+    /// boundaries are watched too and crossed without stopping. Returns the event that
+    /// stopped it, `None` at the end time; the peaks found are settled under `eom`.
+    pub(super) fn integrate(
+        &mut self,
+        rec: &mut SegmentRecorder<'a, N>,
+        eom: &EquationsOfMotion,
+        t_end: f64,
+        own: &[(Watch, Event<'_, N>)],
+    ) -> Result<Option<Watch>, FlightError> {
+        let (stage, phase) = rec.labels();
         let vehicle = &self.mission.vehicle;
         // A vehicle without stages (stage 0) never burns out.
         let burnout_mass = match stage.checked_sub(1) {
@@ -155,40 +210,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
             .altitude_m
             .map(|h| StateEvent(move |_, s: &State| body.altitude_m(&s.r) - h));
         let t_stop = conditions.time_s.map_or(t_end, |t| t.min(t_end));
-        let mut watched = vec![
-            (Watch::Burnout, terminal(&burnout, Direction::Falling)),
-            (Watch::Impact, terminal(&impact, Direction::Falling)),
-        ];
-        if let Some(f) = &end_altitude {
-            watched.push((Watch::EndAltitude, terminal(f, Direction::Either)));
-        }
-        watched.extend(own.iter().map(|(w, e)| (*w, reborrow(e))));
-        let mut rec = SegmentRecorder::new(
-            &self.obs,
-            eom,
-            labels,
-            (self.record_step_s, in_budget),
-            self.t,
-            &self.y,
-        );
-        let start = rec.sample(self.t, &self.y);
-        let start_sample = start.clone();
-        // A segment that continues the previous one (same phase, same state) adds no row.
-        let continues = self.log.samples.last().is_some_and(|s| {
-            s.time_s == start.time_s && s.phase == start.phase && s.state == start.state
-        });
-        if !continues {
-            self.log.samples.push(start);
-        }
-        // The surface is a located event in every phase. A falling crossing fires only from a
-        // positive altitude, so a segment that starts on (or a rounding error below) the
-        // surface going down has already impacted: it ends where it starts.
-        if self.descending_on_surface() {
-            self.log.absorb(rec);
-            let end = self.log.samples.last().cloned().unwrap_or(start_sample);
-            return Ok((SegmentStop::Watched(Watch::Impact), end));
-        }
-        let (solution, watch) = loop {
+        let watch = loop {
             let layers = self.layers.watches();
             let boundary = |w: Option<Watch>| match w {
                 Some(Watch::AirLayer { boundary_m, .. }) => boundary_m,
@@ -197,15 +219,30 @@ impl<'a, const N: usize> Flyer<'a, N> {
             let (below, above) = (boundary(layers[0]), boundary(layers[1]));
             let lower = StateEvent(move |_, s: &State| body.altitude_m(&s.r) - below);
             let upper = StateEvent(move |_, s: &State| body.altitude_m(&s.r) - above);
-            let mut all: Vec<(Watch, Event<N>)> =
-                watched.iter().map(|(w, e)| (*w, reborrow(e))).collect();
-            let functions: [&dyn EventFunction<N>; 2] = [&lower, &upper];
-            for (watch, function) in layers.into_iter().zip(functions) {
+            let layer_functions: [&dyn EventFunction<N>; 2] = [&lower, &upper];
+            // The events and, in the same order, what each means.
+            let capacity = 5 + own.len();
+            let mut tags: Vec<Watch> = Vec::with_capacity(capacity);
+            let mut events: Vec<Event<N>> = Vec::with_capacity(capacity);
+            macro_rules! watch_for {
+                ($watch:expr, $event:expr) => {{
+                    tags.push($watch);
+                    events.push($event);
+                }};
+            }
+            watch_for!(Watch::Burnout, terminal(&burnout, Direction::Falling));
+            watch_for!(Watch::Impact, terminal(&impact, Direction::Falling));
+            if let Some(f) = &end_altitude {
+                watch_for!(Watch::EndAltitude, terminal(f, Direction::Either));
+            }
+            for (w, e) in own {
+                watch_for!(*w, reborrow(e));
+            }
+            for (watch, function) in layers.into_iter().zip(layer_functions) {
                 if let Some(watch @ Watch::AirLayer { direction, .. }) = watch {
-                    all.push((watch, terminal(function, direction)));
+                    watch_for!(watch, terminal(function, direction));
                 }
             }
-            let events: Vec<Event<N>> = all.iter().map(|(_, e)| reborrow(e)).collect();
             let solution = ode::integrate(
                 eom,
                 self.t,
@@ -213,7 +250,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
                 t_stop,
                 &events,
                 &self.integrator,
-                &mut |step| rec.on_step(step),
+                &mut |step| rec.on_step(eom, step),
             )
             .map_err(|source| FlightError::Integration {
                 stage,
@@ -223,25 +260,39 @@ impl<'a, const N: usize> Flyer<'a, N> {
             self.integrator.initial_step = Some(solution.next_step);
             self.t = solution.t;
             self.y = solution.y;
+            self.log.stats += solution.stats;
             match solution.stop {
-                Stop::Event(i) => match all[i].0 {
+                Stop::Event(i) => match tags[i] {
                     // A layer boundary: carry on in the next layer, same segment.
                     Watch::AirLayer { direction, .. } => {
                         self.layers.cross(direction);
-                        self.log.stats += solution.stats;
                         // A row at the crossing, where drag and pressure jump.
-                        rec.push_sample(self.t, &self.y);
+                        rec.push_sample(eom, self.t, &self.y);
                     }
-                    watch => break (solution, Some(watch)),
+                    watch => break Some(watch),
                 },
-                Stop::EndTime => break (solution, None),
+                Stop::EndTime => break None,
             }
         };
-        self.log.stats += solution.stats;
-        let end = rec.sample(self.t, &self.y);
+        rec.settle(eom);
+        Ok(watch)
+    }
+
+    /// Closes a span at the current state: its record absorbed, and the row at its end, as
+    /// `flown` (what the span's law flew there).
+    pub(super) fn close(&mut self, rec: SegmentRecorder<'a, N>, flown: &Flown) -> Sample {
+        let end = flown.sample(&self.obs, rec.labels(), self.t, &self.y);
         self.log.absorb(rec);
         self.log.samples.push(end.clone());
-        let stop = match watch {
+        end
+    }
+
+    /// What stopped an integration that ended on `watch` (`None`: at its end time, `t_end`
+    /// or the end condition's time); an end condition is remembered as the run's end.
+    pub(super) fn stop(&mut self, watch: Option<Watch>, t_end: f64) -> SegmentStop {
+        let conditions = self.mission.run.end;
+        let t_stop = conditions.time_s.map_or(t_end, |t| t.min(t_end));
+        match watch {
             Some(Watch::EndAltitude) => {
                 self.stopped = Some(EndReason::Altitude {
                     altitude_m: conditions.altitude_m.unwrap_or_default(),
@@ -254,8 +305,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
                 SegmentStop::Watched(Watch::EndTime)
             }
             None => SegmentStop::Elapsed,
-        };
-        Ok((stop, end))
+        }
     }
 
     /// Whether the vehicle is on or below the surface (altitude ≤ 0) with its altitude

@@ -13,7 +13,7 @@ use crate::dynamics::PoweredFlight;
 use crate::flight::{EventKind, FlightError};
 use crate::guidance::{FlightContext, Guidance, Phase, ThrottleMode, Transition};
 use crate::launch::InitialCondition;
-use crate::recorder::{FlightLog, sample_at};
+use crate::recorder::{FlightLog, Flown, SegmentRecorder, sample_at};
 use crate::state::{self, State};
 use crate::trajectory::Sample;
 use crate::vehicle::Vehicle;
@@ -256,7 +256,7 @@ impl Mission {
     }
 }
 
-impl<const N: usize> Flyer<'_, N> {
+impl<'a, const N: usize> Flyer<'a, N> {
     /// Makes drop `i` of stage `k`'s schedule (lit at `ignition_s`) now: the mass falls by
     /// what it drops (a booster group's dry mass and unburnt propellant, from its analytic
     /// burn at the located time; a jettison's mass), and the timeline logs it with the state
@@ -349,9 +349,15 @@ impl<const N: usize> Flyer<'_, N> {
         }
         let mut transition = law.start(self.t, &self.state(), &ctx);
         let mut modes = ModeLog::new(law.as_ref());
+        // The recorder's span, open across quiet guidance cycles (kept in place: it is large),
+        // and, while it is held at a cycle (the current time), what the law flew there before it.
+        let mut span: Option<SegmentRecorder<'a, N>> = None;
+        let mut held: Option<Flown> = None;
+        // The law's notes already taken (by a cycle found not quiet), logged next.
+        let mut notes: Option<Vec<String>> = None;
         loop {
             let phase = law.phase();
-            for note in law.take_notes() {
+            for note in notes.take().unwrap_or_else(|| law.take_notes()) {
                 let at = self.sample_now(k + 1, phase);
                 let label = format!("stage {}: {note}", k + 1);
                 self.log.event(EventKind::Guidance, label, at);
@@ -361,26 +367,27 @@ impl<const N: usize> Flyer<'_, N> {
                 Transition::Fail => return Ok(SegmentEnd::GuidanceFailed),
                 Transition::Continue => {}
             }
-            let (stop, end) = {
+            let throttle = law.throttle_mode();
+            let flown = {
                 let law_ref: &dyn Guidance = law.as_ref();
                 let eom = self.equations(Some(PoweredFlight {
                     guidance: law_ref,
                     ctx,
                     ambient: self.obs.atmosphere,
                 }));
-                let throttle = law_ref.throttle_mode();
                 if modes.changed(phase, throttle) {
                     let start = sample_at(&self.obs, &eom, (k + 1, phase), self.t, &self.y);
                     modes.log(&mut self.log, k, (phase, throttle), start);
                 }
-                let functions: Vec<_> = (0..law_ref.events().len())
+                let law_events = law_ref.events();
+                let functions: Vec<_> = (0..law_events.len())
                     .map(|i| StateEvent(move |t, s: &State| law_ref.event_value(i, t, s, &ctx)))
                     .collect();
                 let mut events: Vec<(Watch, Event<N>)> = functions
                     .iter()
-                    .zip(law_ref.events())
+                    .zip(&law_events)
                     .enumerate()
-                    .map(|(i, (f, direction))| (Watch::Guidance(i), terminal(f, direction)))
+                    .map(|(i, (f, &direction))| (Watch::Guidance(i), terminal(f, direction)))
                     .collect();
                 let engine_out = failures
                     .next_s(lost)
@@ -418,6 +425,9 @@ impl<const N: usize> Flyer<'_, N> {
                     // Already beyond the limit (a step of the command at a guidance event):
                     // lost where the segment starts.
                     if function.value(self.t, &self.y) >= 0.0 {
+                        if let (Some(rec), Some(before)) = (span.take(), held.take()) {
+                            self.close(rec, &before);
+                        }
                         let at = sample_at(&self.obs, &eom, (k + 1, phase), self.t, &self.y);
                         let error_rad = at
                             .attitude
@@ -433,11 +443,72 @@ impl<const N: usize> Flyer<'_, N> {
                 // (the event fires at the step's end, no step back); the law's event still
                 // says what happened.
                 let limit = self.t + POWERED_TIME_LIMIT_S;
-                let t_end = law_ref
+                let clock_s = law_ref
                     .next_clock_event_s()
-                    .filter(|&t| t > self.t && t < limit)
-                    .unwrap_or(limit);
-                self.segment(&eom, (k + 1, phase), t_end, true, &events)?
+                    .filter(|&t| t > self.t && t < limit);
+                let t_end = clock_s.unwrap_or(limit);
+                match (&mut span, held.take()) {
+                    (Some(rec), Some(before)) => rec.resume(&eom, self.t, &self.y, &before),
+                    _ => match self.open(&eom, (k + 1, phase), true) {
+                        Ok(rec) => span = Some(rec),
+                        Err(end) => {
+                            self.log.event(EventKind::Impact, "impact", *end);
+                            return Ok(SegmentEnd::Impact);
+                        }
+                    },
+                }
+                let Some(rec) = &mut span else {
+                    unreachable!("the span was opened above")
+                };
+                let watch = self.integrate(rec, &eom, t_end, &events)?;
+                let flown = Flown::at(&eom, self.t, &self.y);
+                // A cycle of the law (its clock event, nothing else due now) may leave the
+                // span open: decided once the law has taken the cycle, below.
+                let due = failures.next_s(lost).is_some_and(|t| t <= self.t)
+                    || drops.drops.get(done).is_some_and(|d| d.0 <= self.t)
+                    || drops.corners_s.get(corner).is_some_and(|&c| c <= self.t);
+                let burnt_out = state::mass_kg(&self.y) <= m.vehicle.burnout_mass_kg(k);
+                match watch {
+                    Some(Watch::Guidance(i)) if clock_s == Some(self.t) && !due && !burnt_out => {
+                        Err((flown, i, law_events))
+                    }
+                    _ => {
+                        let rec = span.take().expect("the span is open");
+                        let end = self.close(rec, &flown);
+                        Ok((self.stop(watch, t_end), end))
+                    }
+                }
+            };
+            let (stop, end) = match flown {
+                Ok(closed) => closed,
+                Err((before, i, law_events)) => {
+                    let state = self.state();
+                    transition = law.on_event(i, self.t, &state, &ctx);
+                    if transition == Transition::Continue {
+                        transition = law.start(self.t, &state, &ctx);
+                    }
+                    let taken = law.take_notes();
+                    // Quiet: the law steers on in the same phase, throttle mode and events,
+                    // with nothing to say. The span then goes on, no row and no peak search
+                    // here; anything else ends it here as a segment would have.
+                    let quiet = transition == Transition::Continue
+                        && taken.is_empty()
+                        && law.phase() == phase
+                        && law.throttle_mode() == throttle
+                        && law.events() == law_events;
+                    if quiet {
+                        if let Some(rec) = &mut span {
+                            self.log.fold_budget(rec);
+                        }
+                        held = Some(before);
+                    } else {
+                        if let Some(rec) = span.take() {
+                            self.close(rec, &before);
+                        }
+                        notes = Some(taken);
+                    }
+                    continue;
+                }
             };
             // A guidance event that lands on burnout (a steering table's last time equal to
             // the burn time) leaves a state at burnout mass, from which the burnout event could

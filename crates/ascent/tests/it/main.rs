@@ -8,6 +8,7 @@ mod bad_input;
 mod boosters;
 mod common;
 mod fuzz_regressions;
+mod guidance_cycles;
 mod j2_coast;
 mod jezero;
 mod liftoff;
