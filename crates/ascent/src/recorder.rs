@@ -108,10 +108,19 @@ pub(crate) struct SegmentRecorder<'a, const N: usize> {
     peak: PeakTracker<N>,
     /// Drag, Mach and drag-to-thrust maxima, when drag is on.
     air_peaks: Option<[PeakTracker<N>; 3]>,
-    /// The located maxima of dynamic pressure and of the air loads so far (as samples), each
-    /// made under the law that flew it ([`SegmentRecorder::settle`]).
-    max_q: Option<Sample>,
+    /// The located maxima of dynamic pressure and of the air loads so far, each under the law
+    /// that flew it ([`SegmentRecorder::settle`]).
+    max_q: Option<LocatedQ<N>>,
     air_maxima: [Option<Sample>; 3],
+}
+
+/// A located maximum of dynamic pressure, whose sample is made only if it stays the largest
+/// (many are superseded while the pressure climbs through the cycles before max Q).
+struct LocatedQ<const N: usize> {
+    pressure_pa: f64,
+    t: f64,
+    y: [f64; N],
+    flown: Flown,
 }
 
 /// The quantities whose maxima `air_peaks` locates, in its order.
@@ -323,12 +332,25 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
     /// largest yet. Called at the end of every integrator call of the span, before the law
     /// moves on: a peak is located once, not once per guidance cycle.
     pub(crate) fn settle(&mut self, eom: &EquationsOfMotion) {
-        if std::mem::take(&mut self.peak.fresh) && self.peak.best_value > 0.0 {
-            let located = self
-                .peak
-                .locate(|_, s| self.obs.dynamic_pressure_pa(s))
-                .map(|(t, y)| self.sample(eom, t, &y));
-            keep_larger(&mut self.max_q, located, |s| s.dynamic_pressure_pa);
+        if std::mem::take(&mut self.peak.fresh)
+            && self.peak.best_value > 0.0
+            && let Some((t, y)) = self.peak.locate(|_, s| self.obs.dynamic_pressure_pa(s))
+        {
+            // The sample's own dynamic pressure, which the flight compares.
+            let pressure_pa = self.obs.dynamic_pressure_pa(&State::from_vector(&y));
+            if self
+                .max_q
+                .as_ref()
+                .is_none_or(|q| pressure_pa > q.pressure_pa)
+            {
+                let flown = Flown::at(eom, t, &y);
+                self.max_q = Some(LocatedQ {
+                    pressure_pa,
+                    t,
+                    y,
+                    flown,
+                });
+            }
         }
         let Some(peaks) = &self.air_peaks else {
             return;
@@ -436,7 +458,9 @@ impl FlightLog {
         } else {
             &mut self.unpowered_max_q
         };
-        keep_larger(q_peak, rec.max_q.take(), |s| s.dynamic_pressure_pa);
+        let located = rec.max_q.take();
+        let max_q = located.map(|q| q.flown.sample(&rec.obs, rec.labels(), q.t, &q.y));
+        keep_larger(q_peak, max_q, |s| s.dynamic_pressure_pa);
         if rec.air_peaks.is_some() {
             let [drag, mach, ratio] = std::mem::take(&mut rec.air_maxima);
             let aero = self.aero.get_or_insert_with(AeroPeaks::default);
