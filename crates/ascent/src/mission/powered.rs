@@ -177,6 +177,19 @@ impl<'a> Configurations<'a> {
 
 /// The law's phase and throttle mode as the timeline last showed them: only changes are
 /// logged (a law within throttle limits starts at its own demand).
+/// How one integrator call of a stage's powered flight ended.
+enum CallEnd {
+    /// The span ended: what stopped it and the row at its end.
+    Closed(SegmentStop, Box<Sample>),
+    /// The law's clock event (a guidance cycle) with nothing else due: the span stays open if
+    /// the cycle turns out quiet. `before` is what the law flew there, `law_events` its events.
+    Cycle {
+        event: usize,
+        before: Flown,
+        law_events: Vec<Direction>,
+    },
+}
+
 struct ModeLog {
     phase: Option<Phase>,
     throttle: Option<ThrottleMode>,
@@ -368,7 +381,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
                 Transition::Continue => {}
             }
             let throttle = law.throttle_mode();
-            let flown = {
+            let call = {
                 let law_ref: &dyn Guidance = law.as_ref();
                 let eom = self.equations(Some(PoweredFlight {
                     guidance: law_ref,
@@ -447,18 +460,20 @@ impl<'a, const N: usize> Flyer<'a, N> {
                     .next_clock_event_s()
                     .filter(|&t| t > self.t && t < limit);
                 let t_end = clock_s.unwrap_or(limit);
-                match (&mut span, held.take()) {
-                    (Some(rec), Some(before)) => rec.resume(&eom, self.t, &self.y, &before),
-                    _ => match self.open(&eom, (k + 1, phase), true) {
-                        Ok(rec) => span = Some(rec),
+                let rec = match &mut span {
+                    Some(rec) => {
+                        if let Some(before) = held.take() {
+                            rec.resume(&eom, self.t, &self.y, &before);
+                        }
+                        rec
+                    }
+                    None => match self.open(&eom, (k + 1, phase), true) {
+                        Ok(rec) => span.insert(rec),
                         Err(end) => {
                             self.log.event(EventKind::Impact, "impact", *end);
                             return Ok(SegmentEnd::Impact);
                         }
                     },
-                }
-                let Some(rec) = &mut span else {
-                    unreachable!("the span was opened above")
                 };
                 let watch = self.integrate(rec, &eom, t_end, &events)?;
                 let flown = Flown::at(&eom, self.t, &self.y);
@@ -470,18 +485,28 @@ impl<'a, const N: usize> Flyer<'a, N> {
                 let burnt_out = state::mass_kg(&self.y) <= m.vehicle.burnout_mass_kg(k);
                 match watch {
                     Some(Watch::Guidance(i)) if clock_s == Some(self.t) && !due && !burnt_out => {
-                        Err((flown, i, law_events))
+                        CallEnd::Cycle {
+                            event: i,
+                            before: flown,
+                            law_events,
+                        }
                     }
                     _ => {
-                        let rec = span.take().expect("the span is open");
-                        let end = self.close(rec, &flown);
-                        Ok((self.stop(watch, t_end), end))
+                        let end = match span.take() {
+                            Some(rec) => self.close(rec, &flown),
+                            None => flown.sample(&self.obs, (k + 1, phase), self.t, &self.y),
+                        };
+                        CallEnd::Closed(self.stop(watch, t_end), Box::new(end))
                     }
                 }
             };
-            let (stop, end) = match flown {
-                Ok(closed) => closed,
-                Err((before, i, law_events)) => {
+            let (stop, end) = match call {
+                CallEnd::Closed(stop, end) => (stop, *end),
+                CallEnd::Cycle {
+                    event: i,
+                    before,
+                    law_events,
+                } => {
                     let state = self.state();
                     transition = law.on_event(i, self.t, &state, &ctx);
                     if transition == Transition::Continue {
