@@ -3,7 +3,9 @@
 
 use ode::{Direction, Event, EventFunction, Stop};
 
-use super::watch::{AtmosphereLayers, SegmentStop, StateEvent, Watch, reborrow, terminal};
+use super::watch::{
+    AtmosphereLayers, ClockEvent, Own, SegmentStop, StateEvent, VectorEvent, Watch, terminal,
+};
 use super::{EndReason, Mission};
 use crate::aerodynamics::Aerodynamics;
 use crate::dynamics::{EquationsOfMotion, PoweredFlight};
@@ -64,6 +66,8 @@ pub(super) struct Flyer<'a, const N: usize> {
     pub(super) log: FlightLog,
     /// Where the vehicle is among the atmosphere's discontinuities.
     pub(super) layers: AtmosphereLayers,
+    /// The meanings of one integrator call's events, in order (scratch, reused by every call).
+    pub(super) tags: Vec<Watch>,
     pub(super) t: f64,
     pub(super) y: [f64; N],
     /// Which end condition stopped the run, once one has.
@@ -138,7 +142,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
         labels: (usize, Phase),
         t_end: f64,
         in_budget: bool,
-        own: &[(Watch, Event<'_, N>)],
+        own: &Own,
     ) -> Result<(SegmentStop, Sample), FlightError> {
         let mut rec = match self.open(eom, labels, in_budget) {
             Ok(rec) => rec,
@@ -193,7 +197,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
         rec: &mut SegmentRecorder<'a, N>,
         eom: &EquationsOfMotion,
         t_end: f64,
-        own: &[(Watch, Event<'_, N>)],
+        own: &Own,
     ) -> Result<Option<Watch>, FlightError> {
         let (stage, phase) = rec.labels();
         let vehicle = &self.mission.vehicle;
@@ -209,7 +213,15 @@ impl<'a, const N: usize> Flyer<'a, N> {
         let end_altitude = conditions
             .altitude_m
             .map(|h| StateEvent(move |_, s: &State| body.altitude_m(&s.r) - h));
+        let clocks = own
+            .clocks
+            .map(|c| c.map(|(watch, t_c)| (watch, ClockEvent(t_c))));
+        let attitude_lost = own.attitude_limit_rad.map(|limit| {
+            VectorEvent(move |t, y: &[f64; N]| eom.attitude_error_at(t, y).unwrap_or(0.0) - limit)
+        });
         let t_stop = conditions.time_s.map_or(t_end, |t| t.min(t_end));
+        // The events' meanings, in the table's order (kept from call to call: no allocation).
+        let mut tags = std::mem::take(&mut self.tags);
         let watch = loop {
             let layers = self.layers.watches();
             let boundary = |w: Option<Watch>| match w {
@@ -220,10 +232,9 @@ impl<'a, const N: usize> Flyer<'a, N> {
             let lower = StateEvent(move |_, s: &State| body.altitude_m(&s.r) - below);
             let upper = StateEvent(move |_, s: &State| body.altitude_m(&s.r) - above);
             let layer_functions: [&dyn EventFunction<N>; 2] = [&lower, &upper];
-            // The events and, in the same order, what each means.
-            let capacity = 5 + own.len();
-            let mut tags: Vec<Watch> = Vec::with_capacity(capacity);
-            let mut events: Vec<Event<N>> = Vec::with_capacity(capacity);
+            // The events and, in `tags`, what each means.
+            tags.clear();
+            let mut events: Vec<Event<N>> = Vec::with_capacity(9 + own.law.len());
             macro_rules! watch_for {
                 ($watch:expr, $event:expr) => {{
                     tags.push($watch);
@@ -235,8 +246,14 @@ impl<'a, const N: usize> Flyer<'a, N> {
             if let Some(f) = &end_altitude {
                 watch_for!(Watch::EndAltitude, terminal(f, Direction::Either));
             }
-            for (w, e) in own {
-                watch_for!(*w, reborrow(e));
+            for (i, (function, &direction)) in own.law.iter().zip(own.directions).enumerate() {
+                watch_for!(Watch::Guidance(i), terminal(function, direction));
+            }
+            for (watch, function) in clocks.iter().flatten() {
+                watch_for!(*watch, terminal(function, Direction::Rising));
+            }
+            if let Some(function) = &attitude_lost {
+                watch_for!(Watch::AttitudeLost, terminal(function, Direction::Rising));
             }
             for (watch, function) in layers.into_iter().zip(layer_functions) {
                 if let Some(watch @ Watch::AirLayer { direction, .. }) = watch {
@@ -274,6 +291,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
                 Stop::EndTime => break None,
             }
         };
+        self.tags = tags;
         rec.settle(eom);
         Ok(watch)
     }
@@ -330,7 +348,13 @@ impl<'a, const N: usize> Flyer<'a, N> {
         in_budget: bool,
     ) -> Result<SegmentEnd, FlightError> {
         let eom = self.equations(None);
-        let (stop, end) = self.segment(&eom, (stage, Phase::Coast), t_end, in_budget, &[])?;
+        let (stop, end) = self.segment(
+            &eom,
+            (stage, Phase::Coast),
+            t_end,
+            in_budget,
+            &Own::default(),
+        )?;
         Ok(match stop {
             SegmentStop::Watched(Watch::Impact) => {
                 self.log.event(EventKind::Impact, "impact", end);

@@ -364,6 +364,7 @@ impl Mission {
                 self.air_boundaries_m(),
                 self.environment.body.altitude_m(&frame.site_position),
             ),
+            tags: Vec::new(),
             record_step_s: options.record_step_s,
             integrator: self.run.integrator.clone(),
             log: FlightLog::default(),

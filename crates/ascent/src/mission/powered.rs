@@ -2,11 +2,11 @@
 //! phase and throttle-mode log, and the loop over the law's segments until burnout, cutoff or
 //! the end of the flight.
 
-use ode::{Direction, Event, EventFunction};
+use ode::Direction;
 
 use super::flyer::{Flyer, SegmentEnd};
 use super::termination;
-use super::watch::{SegmentStop, StateEvent, VectorEvent, Watch, terminal};
+use super::watch::{LawEvent, Own, SegmentStop, Watch};
 use super::{EngineFailure, Mission};
 use crate::atmosphere::{Atmosphere, DensityScaled};
 use crate::dynamics::PoweredFlight;
@@ -14,9 +14,12 @@ use crate::flight::{EventKind, FlightError};
 use crate::guidance::{FlightContext, Guidance, Phase, ThrottleMode, Transition};
 use crate::launch::InitialCondition;
 use crate::recorder::{FlightLog, Flown, SegmentRecorder, sample_at};
-use crate::state::{self, State};
+use crate::state;
 use crate::trajectory::Sample;
 use crate::vehicle::Vehicle;
+
+/// The law events held without an allocation (more are allocated).
+const INLINE_LAW_EVENTS: usize = 8;
 
 /// Powered segments end at burnout long before this (s); it only bounds the integrator call.
 const POWERED_TIME_LIMIT_S: f64 = 1e7;
@@ -393,65 +396,53 @@ impl<'a, const N: usize> Flyer<'a, N> {
                     modes.log(&mut self.log, k, (phase, throttle), start);
                 }
                 let law_events = law_ref.events();
-                let functions: Vec<_> = (0..law_events.len())
-                    .map(|i| StateEvent(move |t, s: &State| law_ref.event_value(i, t, s, &ctx)))
-                    .collect();
-                let mut events: Vec<(Watch, Event<N>)> = functions
-                    .iter()
-                    .zip(&law_events)
-                    .enumerate()
-                    .map(|(i, (f, &direction))| (Watch::Guidance(i), terminal(f, direction)))
-                    .collect();
-                let engine_out = failures
-                    .next_s(lost)
-                    .map(|t_out| StateEvent(move |t, _: &State| t - t_out));
-                if let Some(function) = &engine_out {
-                    events.push((Watch::EngineOut, terminal(function, Direction::Rising)));
-                }
-                let next_drop = drops
-                    .drops
-                    .get(done)
-                    .map(|&(t_drop, _)| StateEvent(move |t, _: &State| t - t_drop));
-                if let Some(function) = &next_drop {
-                    events.push((Watch::Drop, terminal(function, Direction::Rising)));
-                }
-                let next_corner = drops
-                    .corners_s
-                    .get(corner)
-                    .map(|&t_corner| StateEvent(move |t, _: &State| t - t_corner));
-                if let Some(function) = &next_corner {
-                    events.push((Watch::Corner, terminal(function, Direction::Rising)));
-                }
-                let max_error = m
+                // The law's event functions, without an allocation for the few a law has.
+                let function = |index| LawEvent {
+                    law: law_ref,
+                    ctx: &ctx,
+                    index,
+                };
+                let inline: [LawEvent; INLINE_LAW_EVENTS] = std::array::from_fn(function);
+                let spilled: Vec<LawEvent>;
+                let law_functions = if law_events.len() <= INLINE_LAW_EVENTS {
+                    &inline[..law_events.len()]
+                } else {
+                    spilled = (0..law_events.len()).map(function).collect();
+                    &spilled[..]
+                };
+                let attitude_limit_rad = m
                     .vehicle
                     .rigid_body
                     .as_ref()
                     .and_then(|b| b.control.as_ref())
                     .map(|c| c.max_attitude_error_rad);
-                let eom_ref = &eom;
-                let attitude_lost = max_error.map(|limit| {
-                    VectorEvent(move |t, y: &[f64; N]| {
-                        eom_ref.attitude_error_at(t, y).unwrap_or(0.0) - limit
-                    })
-                });
-                if let Some(function) = &attitude_lost {
-                    // Already beyond the limit (a step of the command at a guidance event):
-                    // lost where the segment starts.
-                    if function.value(self.t, &self.y) >= 0.0 {
-                        if let (Some(rec), Some(before)) = (span.take(), held.take()) {
-                            self.close(rec, &before);
-                        }
-                        let at = sample_at(&self.obs, &eom, (k + 1, phase), self.t, &self.y);
-                        let error_rad = at
-                            .attitude
-                            .and_then(|a| a.attitude_error_rad)
-                            .unwrap_or_default();
-                        self.log.samples.push(at.clone());
-                        self.log.event(EventKind::AttitudeLost, "attitude lost", at);
-                        return Ok(SegmentEnd::AttitudeLost { error_rad });
+                // Already beyond the limit (a step of the command at a guidance event): lost
+                // where the segment starts.
+                if let Some(limit) = attitude_limit_rad
+                    && eom.attitude_error_at(self.t, &self.y).unwrap_or(0.0) - limit >= 0.0
+                {
+                    if let (Some(rec), Some(before)) = (span.take(), held.take()) {
+                        self.close(rec, &before);
                     }
-                    events.push((Watch::AttitudeLost, terminal(function, Direction::Rising)));
+                    let at = sample_at(&self.obs, &eom, (k + 1, phase), self.t, &self.y);
+                    let error_rad = at
+                        .attitude
+                        .and_then(|a| a.attitude_error_rad)
+                        .unwrap_or_default();
+                    self.log.samples.push(at.clone());
+                    self.log.event(EventKind::AttitudeLost, "attitude lost", at);
+                    return Ok(SegmentEnd::AttitudeLost { error_rad });
                 }
+                let own = Own {
+                    law: law_functions,
+                    directions: &law_events,
+                    clocks: [
+                        failures.next_s(lost).map(|t| (Watch::EngineOut, t)),
+                        drops.drops.get(done).map(|&(t, _)| (Watch::Drop, t)),
+                        drops.corners_s.get(corner).map(|&t| (Watch::Corner, t)),
+                    ],
+                    attitude_limit_rad,
+                };
                 // A clock event of the law ends the integration on a step that lands on it
                 // (the event fires at the step's end, no step back); the law's event still
                 // says what happened.
@@ -475,7 +466,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
                         }
                     },
                 };
-                let watch = self.integrate(rec, &eom, t_end, &events)?;
+                let watch = self.integrate(rec, &eom, t_end, &own)?;
                 let flown = Flown::at(&eom, self.t, &self.y);
                 // A cycle of the law (its clock event, nothing else due now) may leave the
                 // span open: decided once the law has taken the cycle, below.

@@ -3,6 +3,7 @@
 
 use ode::{Direction, Event, EventFunction};
 
+use crate::guidance::{FlightContext, Guidance};
 use crate::state::State;
 
 /// One watched event of a segment (or, for `EndTime`, the end condition's time).
@@ -61,6 +62,43 @@ impl<F: Fn(f64, &[f64; N]) -> f64, const N: usize> EventFunction<N> for VectorEv
     }
 }
 
+/// Event `index` of a guidance law in its current mode (value
+/// [`Guidance::event_value`](crate::guidance::Guidance::event_value)).
+pub(super) struct LawEvent<'l> {
+    pub law: &'l dyn Guidance,
+    pub ctx: &'l FlightContext<'l>,
+    pub index: usize,
+}
+
+impl<const N: usize> EventFunction<N> for LawEvent<'_> {
+    fn value(&self, t: f64, y: &[f64; N]) -> f64 {
+        self.law
+            .event_value(self.index, t, &State::from_vector(y), self.ctx)
+    }
+}
+
+/// A clock event, t − t_c (crossed rising at `t_c`).
+pub(super) struct ClockEvent(pub f64);
+
+impl<const N: usize> EventFunction<N> for ClockEvent {
+    fn value(&self, t: f64, _: &[f64; N]) -> f64 {
+        t - self.0
+    }
+}
+
+/// What a segment watches besides burnout, impact and the end conditions, as data (the
+/// integration builds the events, all in one table per integrator call): the law's events
+/// (`Watch::Guidance(i)` for `law[i]`, crossing in `directions[i]`), the next time events of
+/// the stage's schedules (`EngineOut`, `Drop`, `Corner` at their mission times, in that order)
+/// and a rigid body's attitude-error limit (rad).
+#[derive(Default)]
+pub(super) struct Own<'e, 'l> {
+    pub law: &'e [LawEvent<'l>],
+    pub directions: &'e [Direction],
+    pub clocks: [Option<(Watch, f64)>; 3],
+    pub attitude_limit_rad: Option<f64>,
+}
+
 /// A terminal event of `function` crossing zero in `direction`.
 pub(super) fn terminal<'a, const N: usize>(
     function: &'a dyn EventFunction<N>,
@@ -70,15 +108,6 @@ pub(super) fn terminal<'a, const N: usize>(
         function,
         direction,
         terminal: true,
-    }
-}
-
-/// The same event again (an `ode::Event` is a borrow, not `Clone`).
-pub(super) fn reborrow<'a, const N: usize>(event: &Event<'a, N>) -> Event<'a, N> {
-    Event {
-        function: event.function,
-        direction: event.direction,
-        terminal: event.terminal,
     }
 }
 
