@@ -36,7 +36,10 @@ const COAST_STEPS: usize = 40;
 /// Longest step of the vertical rise (s).
 const RISE_STEP_S: f64 = 4.0;
 
-/// Forward-difference step on the scaled unknowns.
+/// Terminal conditions: radius, radial velocity, speed.
+const TERMINAL: usize = 3;
+
+/// Forward-difference step on the scaled unknowns and start states.
 const FD_STEP: f64 = 1e-7;
 
 /// Thrust at an angle above the local horizon that is linear in time over one control interval.
@@ -114,13 +117,6 @@ enum SegmentKind {
     Coast { stage: usize, length: Length },
 }
 
-#[derive(Clone, Copy, Debug)]
-struct Segment {
-    kind: SegmentKind,
-    /// Index of the start state's six unknowns; `None` for the first segment (the pad).
-    start: Option<usize>,
-}
-
 /// The discretised problem: unknowns, their bounds, constraints and their Jacobian.
 pub(crate) struct Transcription<'a> {
     mission: &'a Mission,
@@ -128,10 +124,12 @@ pub(crate) struct Transcription<'a> {
     intervals: usize,
     steps_per_interval: usize,
     burns: Vec<Burn>,
-    segments: Vec<Segment>,
+    segments: Vec<SegmentKind>,
     /// The last stage's burn time, the objective.
     last_burn_var: usize,
     coast_var: Option<usize>,
+    /// A control node's unknown is its angle (rad) times this.
+    control_scale: f64,
     unknowns: usize,
     length_scale_m: f64,
     speed_scale_m_s: f64,
@@ -223,17 +221,6 @@ impl<'a> Transcription<'a> {
                 });
             }
         }
-        let segments = segments
-            .into_iter()
-            .enumerate()
-            .map(|(i, kind)| Segment {
-                kind,
-                start: (i > 0).then(|| {
-                    unknowns += 6;
-                    unknowns - 6
-                }),
-            })
-            .collect();
         let length_scale_m = mission.environment.body.equatorial_radius_m;
         Ok(Transcription {
             mission,
@@ -244,6 +231,7 @@ impl<'a> Transcription<'a> {
             segments,
             last_burn_var,
             coast_var,
+            control_scale: (grid.control_intervals as f64).sqrt().recip(),
             unknowns,
             length_scale_m,
             speed_scale_m_s: (mission.environment.body.gm_m3_s2 / length_scale_m).sqrt(),
@@ -254,9 +242,9 @@ impl<'a> Transcription<'a> {
         self.unknowns
     }
 
-    /// Equality constraints: six per segment junction, three at the end.
+    /// Equality constraints: the terminal conditions.
     pub(crate) fn constraints(&self) -> usize {
-        6 * (self.segments.len() - 1) + 3
+        TERMINAL
     }
 
     /// The objective's unknown (the last stage's scaled burn time).
@@ -269,7 +257,10 @@ impl<'a> Transcription<'a> {
         let mut b = vec![(-2.0, 2.0); self.unknowns];
         for burn in &self.burns {
             for j in 0..=self.intervals {
-                b[burn.controls + j] = (-80f64.to_radians(), std::f64::consts::FRAC_PI_2);
+                b[burn.controls + j] = (
+                    -80f64.to_radians() * self.control_scale,
+                    std::f64::consts::FRAC_PI_2 * self.control_scale,
+                );
             }
         }
         b[self.last_burn_var] = (0.02, 1.0);
@@ -307,7 +298,7 @@ impl<'a> Transcription<'a> {
         }
         for j in 0..=self.intervals {
             times.push(self.node_time_s(k, j, x));
-            angles.push(x[burn.controls + j]);
+            angles.push(x[burn.controls + j] / self.control_scale);
         }
         (times, angles)
     }
@@ -341,11 +332,11 @@ impl<'a> Transcription<'a> {
         }
     }
 
-    /// The state at the start of segment `i` (SI).
-    fn start_state(&self, i: usize, x: &[f64]) -> [f64; STATE_DIM] {
-        let seg = &self.segments[i];
+    /// Segment `i`'s start state (SI): the position and velocity `rv` (the pad's for the first
+    /// segment, else the previous segment's end) with the mass at full thrust from `x`.
+    fn start_state(&self, i: usize, rv: &[f64; STATE_DIM], x: &[f64]) -> [f64; STATE_DIM] {
         let vehicle = &self.mission.vehicle;
-        let mass = match seg.kind {
+        let mass = match self.segments[i] {
             SegmentKind::Burn { stage, first, .. } => {
                 let t = if first == 0 {
                     0.0
@@ -356,29 +347,19 @@ impl<'a> Transcription<'a> {
             }
             SegmentKind::Coast { stage, .. } => vehicle.ignition_mass_kg(stage),
         };
-        let mut y = match seg.start {
-            None => self.mission.initial_state(&self.frame).to_vector(),
-            Some(o) => {
-                let (l, v) = (self.length_scale_m, self.speed_scale_m_s);
-                [
-                    x[o] * l,
-                    x[o + 1] * l,
-                    x[o + 2] * l,
-                    x[o + 3] * v,
-                    x[o + 4] * v,
-                    x[o + 5] * v,
-                    0.0,
-                ]
-            }
-        };
+        let mut y = *rv;
         state::set_mass_kg(&mut y, mass);
         y
     }
 
-    /// Integrates segment `i` from its start; returns the end state (SI).
-    fn propagate(&self, i: usize, x: &[f64]) -> [f64; STATE_DIM] {
-        let mut y = self.start_state(i, x);
-        match self.segments[i].kind {
+    /// The pad's state.
+    fn pad(&self) -> [f64; STATE_DIM] {
+        self.mission.initial_state(&self.frame).to_vector()
+    }
+
+    /// Integrates segment `i` from its start state `y` (SI); returns the end state.
+    fn propagate(&self, i: usize, mut y: [f64; STATE_DIM], x: &[f64]) -> [f64; STATE_DIM] {
+        match self.segments[i] {
             SegmentKind::Coast { length, .. } => {
                 let eom = self.mission.equations_of_motion(None);
                 ode::integrate_fixed(&eom, Method::Dop853, 0.0, y, length.value_s(x), COAST_STEPS)
@@ -404,8 +385,8 @@ impl<'a> Transcription<'a> {
                     piece(
                         self.node_time_s(stage, j, x),
                         self.node_time_s(stage, j + 1, x),
-                        x[burn.controls + j],
-                        x[burn.controls + j + 1],
+                        x[burn.controls + j] / self.control_scale,
+                        x[burn.controls + j + 1] / self.control_scale,
                         self.steps_per_interval,
                     );
                 }
@@ -414,10 +395,24 @@ impl<'a> Transcription<'a> {
         }
     }
 
+    /// The start state of every segment at `x` and the end state of the last (SI): the
+    /// segments flown one after the other from the pad.
+    fn trajectory(&self, x: &[f64]) -> Vec<[f64; STATE_DIM]> {
+        let mut states = Vec::with_capacity(self.segments.len() + 1);
+        let mut y = self.pad();
+        for i in 0..self.segments.len() {
+            let start = self.start_state(i, &y, x);
+            states.push(start);
+            y = self.propagate(i, start, x);
+        }
+        states.push(y);
+        states
+    }
+
     /// Mission time of stage `k`'s ignition at `x` (s): the burns before it and the coast.
     fn ignition_time_s(&self, k: usize, x: &[f64]) -> f64 {
         let coast_before = |stage: usize| {
-            self.segments.iter().find_map(|seg| match seg.kind {
+            self.segments.iter().find_map(|seg| match *seg {
                 SegmentKind::Coast { stage: s, length } if s == stage => Some(length.value_s(x)),
                 _ => None,
             })
@@ -430,12 +425,13 @@ impl<'a> Transcription<'a> {
     /// The optimiser's own trajectory: (mission time s, state) at the start of every shooting
     /// segment and at cutoff, as the transcription has them at `x`.
     pub(crate) fn nodes(&self, x: &[f64]) -> Vec<(f64, State)> {
+        let states = self.trajectory(x);
         let mut nodes: Vec<(f64, State)> = self
             .segments
             .iter()
-            .enumerate()
-            .map(|(i, seg)| {
-                let t = match seg.kind {
+            .zip(&states)
+            .map(|(seg, y)| {
+                let t = match *seg {
                     SegmentKind::Burn { stage, first, .. } => {
                         let since = if first == 0 {
                             0.0
@@ -448,114 +444,127 @@ impl<'a> Transcription<'a> {
                         self.ignition_time_s(stage, x) - length.value_s(x)
                     }
                 };
-                (t, State::from_vector(&self.start_state(i, x)))
+                (t, State::from_vector(y))
             })
             .collect();
-        let last = self.segments.len() - 1;
         let cutoff = self.ignition_time_s(self.burns.len() - 1, x) + self.last_burn_s(x);
-        nodes.push((cutoff, State::from_vector(&self.propagate(last, x))));
+        let end = states.last().expect("the end state");
+        nodes.push((cutoff, State::from_vector(end)));
         nodes
     }
 
-    /// What segment `i` contributes to the constraints, from its end state: the scaled (r, v)
-    /// to match the next segment's start, or for the last segment the terminal conditions.
-    fn outputs(&self, i: usize, end: &[f64; STATE_DIM]) -> Vec<f64> {
+    /// The terminal conditions at cutoff state `end`: the target's radius, zero radial
+    /// velocity and the circular speed, scaled.
+    fn terminal(&self, end: &[f64; STATE_DIM]) -> [f64; TERMINAL] {
         let s = State::from_vector(end);
         let (l, v) = (self.length_scale_m, self.speed_scale_m_s);
-        if i + 1 < self.segments.len() {
-            return self.scaled(&s).to_vec();
-        }
         let body = &self.mission.environment.body;
         let target = &self.mission.guidance.target;
         let r = s.r.norm();
-        vec![
+        [
             (r - target.radius_m(body)) / l,
             s.v.dot(&s.r) / r / v,
             (s.v.norm() - target.insertion_speed_m_s(body)) / v,
         ]
     }
 
-    /// The six scaled unknowns of a state's position and velocity.
-    fn scaled(&self, s: &State) -> [f64; 6] {
-        let (l, v) = (self.length_scale_m, self.speed_scale_m_s);
-        [
-            s.r.x / l,
-            s.r.y / l,
-            s.r.z / l,
-            s.v.x / v,
-            s.v.y / v,
-            s.v.z / v,
-        ]
-    }
-
-    /// Rows of segment `i`'s constraints: its outputs less the next segment's start unknowns.
-    fn residuals(&self, i: usize, outputs: &mut [f64], x: &[f64]) {
-        if let Some(next) = self.segments.get(i + 1).and_then(|s| s.start) {
-            for (r, o) in outputs.iter_mut().enumerate() {
-                *o -= x[next + r];
-            }
+    /// The scale of state component `c` (position, velocity; m, m/s).
+    fn state_scale(&self, c: usize) -> f64 {
+        if c < 3 {
+            self.length_scale_m
+        } else {
+            self.speed_scale_m_s
         }
     }
 
     /// Every equality constraint at `x` (zero when met).
     pub(crate) fn values(&self, x: &[f64]) -> Vec<f64> {
-        let mut c = Vec::with_capacity(self.constraints());
-        for i in 0..self.segments.len() {
-            let mut out = self.outputs(i, &self.propagate(i, x));
-            self.residuals(i, &mut out, x);
-            c.extend(out);
-        }
-        c
+        let end = self.trajectory(x).pop().expect("the end state");
+        self.terminal(&end).to_vec()
     }
 
-    /// The unknowns segment `i`'s end state depends on.
+    /// The unknowns segment `i`'s end state depends on besides its start state.
     fn dependencies(&self, i: usize) -> Vec<usize> {
-        let seg = &self.segments[i];
-        let mut deps: Vec<usize> = seg.start.map(|o| (o..o + 6).collect()).unwrap_or_default();
-        match seg.kind {
+        match self.segments[i] {
             SegmentKind::Burn { stage, first, last } => {
                 let burn = &self.burns[stage];
-                deps.extend(burn.controls + first..=burn.controls + last);
+                let mut deps: Vec<usize> = (burn.controls + first..=burn.controls + last).collect();
                 deps.extend(burn.length.var());
+                deps
             }
-            SegmentKind::Coast { length, .. } => deps.extend(length.var()),
+            SegmentKind::Coast { length, .. } => length.var().into_iter().collect(),
         }
-        deps
     }
 
-    /// Constraint values and their Jacobian (rows of constraints, columns of unknowns) by
-    /// forward differences, segment by segment: each segment is integrated again only for the
-    /// unknowns it depends on.
+    /// Constraint values and their Jacobian (rows of constraints, columns of unknowns),
+    /// condensed segment by segment. Each segment's end is differenced forward in its start
+    /// position and velocity (the 6 × 6 transition matrix Φᵢ) and in the unknowns it depends
+    /// on (Bᵢ); the sensitivity of the next start to the unknowns is then Sᵢ₊₁ = Φᵢ Sᵢ + Bᵢ
+    /// (S₀ = 0: the pad is fixed), and the last segment's, taken through the terminal
+    /// conditions, is the Jacobian. So each segment is integrated again only for its own
+    /// inputs, as in multiple shooting, and the solver sees the controls alone.
     pub(crate) fn jacobian(&self, x: &[f64]) -> (Vec<f64>, Vec<Vec<f64>>) {
-        let mut values = Vec::with_capacity(self.constraints());
-        let mut jac = vec![vec![0.0; self.unknowns]; self.constraints()];
-        let mut row = 0;
+        let n = self.unknowns;
+        let last = self.segments.len() - 1;
+        // Sensitivity of the current start's scaled position and velocity to the unknowns.
+        let mut s = vec![[0.0; 6]; n];
         let mut xp = x.to_vec();
-        for i in 0..self.segments.len() {
-            let base = self.outputs(i, &self.propagate(i, x));
+        let mut y = self.pad();
+        let mut values = Vec::new();
+        let mut jac = Vec::new();
+        for i in 0..=last {
+            // The segment's outputs: the next start (scaled), or the terminal conditions.
+            let outputs = |end: &[f64; STATE_DIM]| -> Vec<f64> {
+                if i == last {
+                    self.terminal(end).to_vec()
+                } else {
+                    (0..6).map(|c| end[c] / self.state_scale(c)).collect()
+                }
+            };
+            let start = self.start_state(i, &y, x);
+            let end = self.propagate(i, start, x);
+            let base = outputs(&end);
+            let mut next = vec![vec![0.0; n]; base.len()];
+            // Φᵢ Sᵢ: the start's own sensitivity carried through the segment (none at the pad).
+            if i > 0 {
+                for c in 0..6 {
+                    let mut yp = start;
+                    yp[c] += FD_STEP * self.state_scale(c);
+                    let out = outputs(&self.propagate(i, yp, x));
+                    for (row, (o, b)) in next.iter_mut().zip(out.iter().zip(&base)) {
+                        let phi = (o - b) / FD_STEP;
+                        for (r, sens) in row.iter_mut().zip(&s) {
+                            *r += phi * sens[c];
+                        }
+                    }
+                }
+            }
+            // + Bᵢ: the segment's own unknowns.
             for d in self.dependencies(i) {
                 xp[d] = x[d] + FD_STEP;
-                let out = self.outputs(i, &self.propagate(i, &xp));
+                let out = outputs(&self.propagate(i, self.start_state(i, &y, &xp), &xp));
                 xp[d] = x[d];
-                for (r, (o, b)) in out.iter().zip(&base).enumerate() {
-                    jac[row + r][d] = (o - b) / FD_STEP;
+                for (row, (o, b)) in next.iter_mut().zip(out.iter().zip(&base)) {
+                    row[d] += (o - b) / FD_STEP;
                 }
             }
-            if let Some(next) = self.segments.get(i + 1).and_then(|s| s.start) {
-                for r in 0..base.len() {
-                    jac[row + r][next + r] -= 1.0;
+            if i == last {
+                values = base;
+                jac = next;
+            } else {
+                for (d, sens) in s.iter_mut().enumerate() {
+                    for (c, v) in sens.iter_mut().enumerate() {
+                        *v = next[c][d];
+                    }
                 }
+                y = end;
             }
-            let mut res = base.clone();
-            self.residuals(i, &mut res, x);
-            row += res.len();
-            values.extend(res);
         }
         (values, jac)
     }
 
-    /// The initial guess: the steering `flight` flew, on the grid, and the start states its
-    /// steering gives through this transcription (so that the segments join).
+    /// The initial guess: the steering `flight` flew, on the grid, its last burn time and
+    /// `coast_guess_s` for a free coast.
     pub(crate) fn guess(&self, flight: &Flight, coast_guess_s: f64) -> Vec<f64> {
         let mut x = vec![0.0; self.unknowns];
         let n = self.burns.len();
@@ -584,13 +593,7 @@ impl<'a> Transcription<'a> {
             let ignition = history.first().map_or(0.0, |h| h.0);
             for j in 0..=self.intervals {
                 let t = ignition + self.node_time_s(k, j, &x);
-                x[burn.controls + j] = interpolate(&history, t).unwrap_or(0.0);
-            }
-        }
-        for i in 0..self.segments.len() - 1 {
-            let end = State::from_vector(&self.propagate(i, &x));
-            if let Some(o) = self.segments[i + 1].start {
-                x[o..o + 6].copy_from_slice(&self.scaled(&end));
+                x[burn.controls + j] = interpolate(&history, t).unwrap_or(0.0) * self.control_scale;
             }
         }
         x
