@@ -7,21 +7,26 @@
 //! after lift-off. The dynamics are the mission's own (gravity, thrust, drag when the scenario
 //! has it).
 //!
-//! **Transcription: direct multiple shooting** (the private `transcription` module). Shooting reuses the
-//! project's integrator and equations of motion unchanged, so the optimum is a trajectory of the
-//! very simulator that then flies it; collocation would bring its own discretisation of the
-//! dynamics, with defects to reconcile with the forward propagation. Multiple rather than
-//! single shooting keeps the sensitivities of a 600 s ascent well conditioned and the initial
-//! guess feasible piece by piece.
+//! **Transcription: condensed multiple shooting** (the private `transcription` module).
+//! Shooting reuses the project's integrator and equations of motion unchanged, so the optimum
+//! is a trajectory of the very simulator that then flies it; collocation would bring its own
+//! discretisation of the dynamics, with defects to reconcile with the forward propagation. The
+//! ascent is cut into shooting segments, each differenced on its own (short arcs, well
+//! conditioned sensitivities), and condensed: the segments' start states are eliminated by
+//! chaining their transition matrices, so the solver sees only the controls, the last burn
+//! time and the coast, and every iterate is a continuous trajectory.
 //!
 //! **Solver: SLSQP** (the pure-Rust `slsqp` crate, a translation of Kraft's code as in NLopt).
-//! The problem is small — 85 unknowns and 45 equalities (90 inequalities) on the seed with the
-//! default grid — so a dense SQP with a BFGS Hessian costs little per iteration next to the
-//! integrations (the finite-difference Jacobian is about 14 trajectories' worth), and its
-//! bounds and inequality constraints are all the problem needs (each equality is written as two
-//! inequalities a hair apart, since the crate takes no equalities). Successive convexification
-//! with a conic solver would need the dynamics linearised by hand on the same grid and a trust
-//! region; SLSQP takes the finite-difference Jacobian as it is.
+//! The condensed problem is small — 43 unknowns and 3 equalities (6 inequalities) on the seed
+//! with the default grid, 44 with a free coast — so a dense SQP with a BFGS Hessian costs little
+//! per iteration next to the integrations (the finite-difference Jacobian is about 13
+//! trajectories' worth, 6 M instructions, the least-squares subproblem 2 M), and its bounds and
+//! inequality constraints are all the problem needs (each equality is written as two
+//! inequalities a hair apart, since the crate takes no equalities). Uncondensed, with the 42
+//! start-state unknowns and 42 continuity equalities, the subproblem took 45 M
+//! instructions an iteration and 88 % of the solve. Successive convexification with a conic
+//! solver would need the dynamics linearised by hand on the same grid and a trust region;
+//! SLSQP takes the finite-difference Jacobian as it is.
 //!
 //! The result is verified, not assumed: the optimal steering becomes `pitch_table` laws (and the
 //! coast the last stage's `ignition_delay_s`), and the ordinary simulator flies that mission with
@@ -185,9 +190,10 @@ const DEPLETED: f64 = 1e-6;
 /// The first guess of a free coast (s).
 const COAST_GUESS_S: f64 = 100.0;
 
-/// Most control intervals per stage: the finite-difference Jacobian flies the trajectory once
-/// per unknown, so the cost grows faster than the intervals (on the seed, in 4 segments: 20
-/// intervals solve in 1.1 s, 40 in 3.3 s, 100 in 45 s).
+/// Most control intervals per stage: the finite-difference Jacobian flies every segment once
+/// per control node in it and the dense subproblem grows with the square of the unknowns, so
+/// the cost grows faster than the intervals (on the seed, in 4 segments: 20 intervals solve in
+/// 0.26 G instructions, about 0.04 s, 40 in 0.83 G, 100 in 6.0 G).
 pub const MAX_CONTROL_INTERVALS: usize = 100;
 
 /// Most shooting segments per stage.

@@ -1,20 +1,29 @@
-//! Direct multiple shooting of the ascent on the mission's own equations of motion.
+//! Condensed multiple shooting of the ascent on the mission's own equations of motion.
 //!
 //! Each burn is a stage at full thrust; its steering angle above the local horizon (in the
 //! launch plane) is piecewise linear in stage time on `control_intervals` equal intervals, with
-//! a value per node. Each burn is cut into `segments_per_stage` shooting segments whose start
-//! states (r, v) are unknowns; an optional coast before the last stage is one more segment.
-//! Every segment is integrated by fixed-step DOP853 (`ode::integrate_fixed`) through
-//! [`Mission::equations_of_motion`], one integration per control interval so that no step
-//! straddles a kink of the steering; with a fixed number of steps the end state is a smooth
-//! function of the unknowns, which finite differences need. Mass is not an unknown: at full
-//! thrust it is the ignition mass less the mass flow times the stage time.
+//! a value per node. Each burn is cut into `segments_per_stage` shooting segments; an optional
+//! coast before the last stage is one more segment. Every segment is integrated by fixed-step
+//! DOP853 (`ode::integrate_fixed`) through [`Mission::equations_of_motion`], one integration
+//! per control interval so that no step straddles a kink of the steering; with a fixed number
+//! of steps the end state is a smooth function of the unknowns, which finite differences need.
+//! Mass is not integrated across segments: at full thrust it is the ignition mass less the
+//! mass flow times the stage time.
 //!
-//! Unknowns (scaled to O(1)): the control nodes of every stage (rad), the last stage's burn
-//! time (over its full-propellant burn time), the free coast (over [`COAST_SCALE_S`]), and the
-//! start state of every segment but the first (r over the equatorial radius R, v over the
-//! circular speed at R). Constraints: continuity of r and v between consecutive segments, and
-//! at the end the target's radius, zero radial velocity and the circular speed.
+//! **Condensed.** The segments are flown one after the other from the pad, so the trajectory
+//! is continuous by construction and the segments' start states are not unknowns: their
+//! sensitivities are chained through the segments' transition matrices instead
+//! ([`Transcription::jacobian`]). SLSQP then sees the controls, the last burn time and the
+//! coast (43 unknowns on the seed with the default grid) and the three terminal equalities,
+//! where uncondensed multiple shooting gave it 85 unknowns and 45 equalities: its dense
+//! least-squares subproblem, 88 % of the solve before, costs a twentieth as much, while each
+//! segment is still differenced only in its own inputs.
+//!
+//! Unknowns, scaled: the control nodes of every stage (rad, times 1/√N for N intervals; see
+//! `control_scale`), the last stage's burn time (over its full-propellant burn time) and the
+//! free coast (over [`COAST_SCALE_S`]). Constraints: at the end, the target's radius, zero
+//! radial velocity and the circular speed (r over the equatorial radius R, v over the circular
+//! speed at R).
 
 use ode::{Direction, Method};
 
@@ -128,7 +137,12 @@ pub(crate) struct Transcription<'a> {
     /// The last stage's burn time, the objective.
     last_burn_var: usize,
     coast_var: Option<usize>,
-    /// A control node's unknown is its angle (rad) times this.
+    /// A control node's unknown is its angle (rad) times this, 1/√N for N intervals a stage.
+    /// Near the optimum the Lagrangian's curvature in one node's angle is the Hamiltonian's
+    /// H_uu times the node's share of the burn, ∝ 1/N; so scaled, it is of one order on every
+    /// grid, as SLSQP's first Hessian (the identity) assumes. On the seed the solve takes 29
+    /// iterations (32 with a free coast) with 10, 20 or 40 intervals; with the angles unscaled
+    /// it took 100 (110) with 20.
     control_scale: f64,
     unknowns: usize,
     length_scale_m: f64,
@@ -616,4 +630,57 @@ fn interpolate(history: &[(f64, f64)], t: f64) -> Option<f64> {
     } else {
         a1
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Scenario;
+    use crate::mission::FlyOptions;
+    use crate::optimize::Grid;
+
+    /// The condensed Jacobian (segment transition matrices chained, forward differences)
+    /// against central differences of the whole trajectory flown from the pad, column by
+    /// column (relative to the column's largest entry), at the first guess of the seed with a
+    /// free coast and a vertical rise: the two agree to the forward difference's own
+    /// truncation error.
+    #[test]
+    fn the_condensed_jacobian_is_the_whole_trajectorys_derivative() {
+        let mission = Scenario::seed().to_mission().unwrap();
+        let options = AscentOptions {
+            allow_coast: true,
+            vertical_rise_s: Some(5.0),
+            grid: Grid {
+                control_intervals: 6,
+                segments_per_stage: 3,
+                steps_per_interval: 2,
+            },
+        };
+        let tr = Transcription::new(&mission, &options).unwrap();
+        let flight = mission
+            .fly(&FlyOptions {
+                record_step_s: Some(1.0),
+                coast_until_s: None,
+            })
+            .unwrap();
+        let x = tr.guess(&flight, 200.0);
+        let (values, jac) = tr.jacobian(&x);
+        assert_eq!(values, tr.values(&x));
+        assert_eq!((jac.len(), jac[0].len()), (3, tr.unknowns()));
+        let h = 1e-5;
+        let mut worst = 0.0f64;
+        for d in 0..tr.unknowns() {
+            let (mut up, mut down) = (x.clone(), x.clone());
+            up[d] += h;
+            down[d] -= h;
+            let (cu, cd) = (tr.values(&up), tr.values(&down));
+            for (r, row) in jac.iter().enumerate() {
+                let central = (cu[r] - cd[r]) / (2.0 * h);
+                let scale = jac.iter().map(|row| row[d].abs()).fold(1e-3, f64::max);
+                worst = worst.max((row[d] - central).abs() / scale);
+            }
+        }
+        // 1.6e-7 measured (a 0.1 % error in the transition matrices shows as 6e-3).
+        assert!(worst < 1e-6, "{worst}");
+    }
 }
