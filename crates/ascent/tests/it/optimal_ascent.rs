@@ -200,7 +200,8 @@ fn bad_options_are_errors() {
 fn the_flown_pitch_tables_replay_the_optimisers_trajectory() {
     // The optimum's steering flown as pitch tables by the ordinary simulator (adaptive DOP853,
     // events, its own staging and cutoff) against the optimiser's fixed-step shooting nodes:
-    // the same trajectory to within 0.5 km at every node, coast included.
+    // the same trajectory to within 1 cm at every node, coast included (2 µm measured: the
+    // shooting flies the segments in sequence, so its nodes are one continuous trajectory).
     for allow_coast in [false, true] {
         let o = optimum_200_km(allow_coast);
         let samples = &o.flight.samples;
@@ -220,7 +221,7 @@ fn the_flown_pitch_tables_replay_the_optimisers_trajectory() {
         for (t, node) in &o.shooting_nodes {
             let miss = (position_at(*t) - node.r).norm();
             assert!(
-                miss < 500.0,
+                miss < 0.01,
                 "coast {allow_coast}: {miss} m off at t = {t} s"
             );
         }
