@@ -46,6 +46,7 @@
 //! inclination through the pad, or a target vehicle's), else the launch plane.
 
 pub mod abort;
+pub mod path;
 pub mod plan;
 pub mod solver;
 
@@ -59,6 +60,7 @@ use crate::state::State;
 use crate::vehicle::Vehicle;
 use abort::CycleInputs;
 pub use abort::{AbortOrbit, AbortToOrbit};
+use path::Path;
 use plan::BurnPlan;
 pub use solver::{CutoffTarget, FreeRange, PegSolution};
 
@@ -218,6 +220,11 @@ pub struct Peg {
     retarget: Option<TargetOrbit>,
     /// Whether an abort to orbit found no safe orbit within reach (and so searches no more).
     said_no_abort_orbit: bool,
+    /// The path the flown solution predicts, while the flight is on it ([`path`]).
+    path: Option<Path>,
+    /// Cycles that kept their solution and cycles that solved, in this stage.
+    kept_cycles: usize,
+    solved_cycles: usize,
     notes: Vec<String>,
 }
 
@@ -249,8 +256,53 @@ impl Peg {
             said_out_of_reach: false,
             retarget: None,
             said_no_abort_orbit: false,
+            path: None,
+            kept_cycles: 0,
+            solved_cycles: 0,
             notes: Vec::new(),
         }
+    }
+
+    /// Cycles of this stage that kept the last solution (the flight on its path) and cycles
+    /// that solved.
+    pub fn cycle_counts(&self) -> (usize, usize) {
+        (self.kept_cycles, self.solved_cycles)
+    }
+
+    /// The rated thrust and exhaust velocity of the burning stage in the vehicle guidance
+    /// plans with.
+    fn rated(&self, ctx: &FlightContext) -> (f64, f64) {
+        let vehicle = self.settings.vehicle_model.as_ref().unwrap_or(ctx.vehicle);
+        let stage = &vehicle.stages[ctx.stage_index];
+        (stage.thrust_n(), stage.exhaust_velocity_m_s())
+    }
+
+    /// Whether the cycle at `t` keeps the flown solution: PEG active on a converged, feasible
+    /// solution of an unchanged stage, the flight on the solution's path ([`path`]), and no
+    /// refresh due. A refresh is due once the time to go has halved since the solve (the
+    /// predictor's discretisation error shrinks with the time to go, so the solution flown is
+    /// re-solved as finely as the cycles would) and in the last cycles before the terminal
+    /// freeze, so that the freeze starts on the same cycle's fresh solution as it would.
+    fn keeps_solution(&mut self, t: f64, state: &State, ctx: &FlightContext) -> bool {
+        if !matches!(self.mode, Mode::Active)
+            || !self.converged
+            || self.unconverged_cycles > 0
+            || self.carried_flown_m_s.is_some()
+        {
+            return false;
+        }
+        let rated = self.rated(ctx);
+        let (Some(path), Some(solution)) = (&mut self.path, &self.solution) else {
+            return false;
+        };
+        let time_to_go_s = solution.time_to_go_s - (t - solution.epoch_s);
+        if time_to_go_s <= 0.5 * path.solved_time_to_go_s()
+            || time_to_go_s < self.settings.terminal_freeze_s + self.settings.cycle_s
+            || !path.same_stage(rated)
+        {
+            return false;
+        }
+        path.check(ctx.body, solution, t, state, time_to_go_s)
     }
 
     /// The steering flown, if PEG has engaged: the last converged solution (see
@@ -290,6 +342,17 @@ impl Peg {
 
     /// One guidance cycle at this state.
     fn cycle(&mut self, t: f64, state: &State, ctx: &FlightContext) -> Transition {
+        if self.keeps_solution(t, state, ctx) {
+            self.kept_cycles += 1;
+            self.last_cycle_s = t;
+            self.next_cycle_s = t + self.settings.cycle_s;
+            if self.cutoff_mass_kg.is_some_and(|m| state.m <= m) {
+                return Transition::Cutoff;
+            }
+            return Transition::Continue;
+        }
+        self.path = None;
+        self.solved_cycles += 1;
         let plan = self.plan(state, ctx);
         // The cutoff time as the last solution predicted it (now, before any).
         let cutoff_time_s = self
@@ -348,6 +411,15 @@ impl Peg {
             .then(|| state.m * (-solution.delta_v_to_go_m_s / current.exhaust_velocity_m_s).exp());
         if active && solution.time_to_go_s < self.settings.terminal_freeze_s {
             self.mode = Mode::Terminal;
+        }
+        if solution.feasible {
+            self.path = Some(Path::new(
+                &solution,
+                t,
+                state,
+                plan.burns[0],
+                self.rated(ctx),
+            ));
         }
         self.solution = Some(solution);
         self.converged = true;
@@ -570,6 +642,7 @@ impl Guidance for Peg {
             return;
         }
         self.solution = Some(handover.solution);
+        self.path = None;
         self.retarget = handover.target;
         self.converged = true;
         self.carried_flown_m_s = Some(handover.flown_since_m_s);

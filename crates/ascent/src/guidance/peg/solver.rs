@@ -63,8 +63,8 @@ const PREDICTOR_STEP_S: f64 = 120.0;
 const PREDICTOR_MIN_STEPS: f64 = 4.0;
 
 /// Convergence of one cycle: velocity miss (m/s) and constrained position miss (m).
-const VELOCITY_TOLERANCE_M_S: f64 = 1e-5;
-const POSITION_TOLERANCE_M: f64 = 1e-3;
+pub(super) const VELOCITY_TOLERANCE_M_S: f64 = 1e-5;
+pub(super) const POSITION_TOLERANCE_M: f64 = 1e-3;
 
 /// Newton steps in one cycle. Warm-started, none or one is needed; from a cold start
 /// (engagement, ignition) about five.
@@ -185,6 +185,9 @@ pub struct PegSolution {
     pub miss_m_s: f64,
     /// Jacobian of the miss in the scaled unknowns, for the next cycle's Newton steps.
     jacobian: Matrix6<f64>,
+    /// The miss against each tolerance: velocity |v_d − v_p| (m/s), constrained position (m),
+    /// free-range condition (m/s).
+    residual: (f64, f64, f64),
 }
 
 impl PegSolution {
@@ -198,6 +201,12 @@ impl PegSolution {
             delta_v_to_go_m_s: (self.delta_v_to_go_m_s - flown_m_s).max(0.0),
             ..self.clone()
         }
+    }
+
+    /// The miss of the three convergence tests at this solution: the velocity miss (m/s), the
+    /// vertical and out-of-plane position miss (m), the free-range condition (m/s).
+    pub fn residual(&self) -> (f64, f64, f64) {
+        self.residual
     }
 
     /// Thrust direction at mission time `t`: unit(λ + λ̇ (t − epoch − J/L)).
@@ -292,6 +301,8 @@ struct Trial {
     /// (v_d − v_p, the vertical and out-of-plane position miss over t_go, the free-range
     /// condition): zero at the solution (m/s).
     miss: Vector6<f64>,
+    /// The miss against each tolerance ([`PegSolution::residual`]).
+    residual: (f64, f64, f64),
     converged: bool,
 }
 
@@ -331,9 +342,14 @@ impl Cycle<'_> {
             dr.dot(&c.normal) / t_go,
             -free_condition * self.rate_scale_m,
         );
-        let converged = dv.norm() < VELOCITY_TOLERANCE_M_S
-            && dr.dot(&c.vertical).hypot(dr.dot(&c.normal)) < POSITION_TOLERANCE_M
-            && miss[5].abs() < VELOCITY_TOLERANCE_M_S;
+        let residual = (
+            dv.norm(),
+            dr.dot(&c.vertical).hypot(dr.dot(&c.normal)),
+            miss[5].abs(),
+        );
+        let converged = residual.0 < VELOCITY_TOLERANCE_M_S
+            && residual.1 < POSITION_TOLERANCE_M
+            && residual.2 < VELOCITY_TOLERANCE_M_S;
         Trial {
             lambda,
             lambda_dot,
@@ -341,6 +357,7 @@ impl Cycle<'_> {
             schedule,
             predicted,
             miss,
+            residual,
             converged,
         }
     }
@@ -540,5 +557,6 @@ fn newton(
         predictions: cycle.predictions,
         miss_m_s: size(&trial.miss),
         jacobian,
+        residual: trial.residual,
     }
 }

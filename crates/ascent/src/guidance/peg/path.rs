@@ -1,0 +1,171 @@
+//! The path a converged PEG solution flies as guidance's own model sees it, and the test that
+//! lets a cycle keep that solution instead of solving again.
+//!
+//! A converged solution is a fixed steering function of time. Flown from the state it was
+//! solved at under the dynamics the predictor integrates (gravity, the current burn's thrust
+//! along the steering, its mass flow), the vehicle follows one path; if at a later cycle the
+//! flight is on that path, solving again from there poses the same problem and has the same
+//! solution, up to the predictor's own discretisation error. [`Path`] carries the model's state
+//! along the path from cycle to cycle (classical Runge–Kutta of order 4 at steps of at most
+//! `REFERENCE_STEP_S`), and [`Path::on_path`] bounds the miss that flying the kept solution on
+//! from the flight's actual state adds to its converged miss, to first order in the deviation
+//! (δr, δv, δm) from the path, with t_go the time to go (module documentation of
+//! [`super::solver`] for the miss):
+//!
+//! ```text
+//! δv_e = |δv| + v_e |δm| / m          a mass deviation moves the cutoff by that Δv (v_e ln(m₀/m))
+//! e_r  = |δr| + t_go δv_e             position at cutoff, under a short arc's Φ ≈ [[I, t_go], [0, I]]
+//! e_v  = δv_e + 3 (μ/|r|³) t_go e_r   velocity at cutoff: the gravity gradient (at most 2μ/|r|³
+//!                                      radially, 3 to cover J2) on the position miss over t_go
+//! ```
+//!
+//! The solution is kept when its own converged miss plus (e_v, e_r) still meets the cycle's
+//! tolerances: the kept solution is then a converged solution from the current state, so the
+//! invariant "only a converged solution is flown" holds. A flight whose truth differs from the
+//! model (drag, an ambient-pressure loss, a vehicle guidance does not know, a rigid body's
+//! attitude lag) leaves the path by far more in one cycle and is solved every cycle.
+
+use nalgebra::Vector3;
+
+use super::plan::Burn;
+use super::solver::{self, PegSolution};
+use crate::body::Body;
+use crate::state::State;
+
+/// Largest step of the path's Runge–Kutta propagation (s). Over one second the powered
+/// dynamics change on scales of minutes (τ = m/ṁ, the orbital rate), so the step's error,
+/// O((h/T)⁵) of the thrust acceleration, is below 10⁻¹⁰ m/s per cycle
+/// (`tests::the_path_propagates_as_the_adaptive_integrator_does`).
+const REFERENCE_STEP_S: f64 = 1.0;
+
+/// The model's state along a kept solution, at the last cycle that was on its path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Path {
+    /// The model's state at `time_s`.
+    state: State,
+    /// Mission time of `state` (s).
+    time_s: f64,
+    /// The burn flown, as the solution's plan had it (its thrust, exhaust velocity, limit).
+    burn: Burn,
+    /// The rated thrust (N) and exhaust velocity (m/s) of the stage in the vehicle guidance
+    /// plans with, at the solve: a change (an engine out) is a new problem.
+    rated: (f64, f64),
+    /// Time to go of the solution when it was solved (s).
+    solved_time_to_go_s: f64,
+}
+
+impl Path {
+    /// The path of `solution`, solved at mission time `t` from `state`, flying `burn` of a
+    /// vehicle whose burning stage is rated (`thrust_n`, `exhaust_velocity_m_s`).
+    pub fn new(
+        solution: &PegSolution,
+        t: f64,
+        state: &State,
+        burn: Burn,
+        rated: (f64, f64),
+    ) -> Path {
+        Path {
+            state: *state,
+            time_s: t,
+            burn,
+            rated,
+            solved_time_to_go_s: solution.time_to_go_s,
+        }
+    }
+
+    /// The time to go of the solution when it was solved (s).
+    pub fn solved_time_to_go_s(&self) -> f64 {
+        self.solved_time_to_go_s
+    }
+
+    /// Whether the stage guidance plans with is still rated as at the solve.
+    pub fn same_stage(&self, rated: (f64, f64)) -> bool {
+        self.rated == rated
+    }
+
+    /// Carries the path to the cycle at mission time `t` and tests the flight's `state`
+    /// against it, flying `solution` with `time_to_go_s` left (module documentation): whether
+    /// the kept solution still meets the tolerances from there. On the path, the path is moved
+    /// on to `t`.
+    pub fn check(
+        &mut self,
+        body: &Body,
+        solution: &PegSolution,
+        t: f64,
+        state: &State,
+        time_to_go_s: f64,
+    ) -> bool {
+        let predicted = self.propagate(body, solution, t);
+        let ve = self.burn.exhaust_velocity_m_s;
+        let dv_e = (state.v - predicted.v).norm() + ve * (state.m - predicted.m).abs() / state.m;
+        let e_r = (state.r - predicted.r).norm() + time_to_go_s * dv_e;
+        let r2 = state.r.norm_squared();
+        let gradient = 3.0 * body.gm_m3_s2 / (r2 * r2.sqrt());
+        let e_v = dv_e + gradient * time_to_go_s * e_r;
+        let (miss_v, miss_r, miss_free) = solution.residual();
+        let on = miss_v + e_v < solver::VELOCITY_TOLERANCE_M_S
+            && miss_free + e_v < solver::VELOCITY_TOLERANCE_M_S
+            && miss_r + e_r < solver::POSITION_TOLERANCE_M;
+        if on {
+            self.state = predicted;
+            self.time_s = t;
+        }
+        on
+    }
+
+    /// The model's state at `t`, from the path's last state (RK4, `REFERENCE_STEP_S` at most).
+    fn propagate(&self, body: &Body, solution: &PegSolution, t: f64) -> State {
+        let span = t - self.time_s;
+        let steps = (span / REFERENCE_STEP_S).ceil().max(1.0);
+        let h = span / steps;
+        let mut s = self.state;
+        for i in 0..steps as usize {
+            s = rk4_step(
+                body,
+                &self.burn,
+                solution,
+                self.time_s + i as f64 * h,
+                &s,
+                h,
+            );
+        }
+        s
+    }
+}
+
+/// (ṙ, v̇, ṁ) under gravity and the burn's thrust along the solution's steering at mission time
+/// `t`: the predictor's dynamics (the thrust within the acceleration limit, above the floor).
+fn derivative(
+    body: &Body,
+    burn: &Burn,
+    solution: &PegSolution,
+    t: f64,
+    s: &State,
+) -> (Vector3<f64>, Vector3<f64>, f64) {
+    let f = burn
+        .thrust_n
+        .min(burn.max_acceleration_m_s2 * s.m)
+        .max(burn.min_thrust_n);
+    let a = body.gravity(&s.r) + f / s.m * solution.direction(t);
+    (s.v, a, -f / burn.exhaust_velocity_m_s)
+}
+
+/// One step of the classical Runge–Kutta method of order 4 (Hairer, Nørsett & Wanner, *Solving
+/// Ordinary Differential Equations I*, table II.1.1).
+fn rk4_step(body: &Body, burn: &Burn, solution: &PegSolution, t: f64, s: &State, h: f64) -> State {
+    let at = |k: &(Vector3<f64>, Vector3<f64>, f64), c: f64| State {
+        r: s.r + c * k.0,
+        v: s.v + c * k.1,
+        m: s.m + c * k.2,
+    };
+    let k1 = derivative(body, burn, solution, t, s);
+    let k2 = derivative(body, burn, solution, t + 0.5 * h, &at(&k1, 0.5 * h));
+    let k3 = derivative(body, burn, solution, t + 0.5 * h, &at(&k2, 0.5 * h));
+    let k4 = derivative(body, burn, solution, t + h, &at(&k3, h));
+    let w = h / 6.0;
+    State {
+        r: s.r + w * (k1.0 + 2.0 * (k2.0 + k3.0) + k4.0),
+        v: s.v + w * (k1.1 + 2.0 * (k2.1 + k3.1) + k4.1),
+        m: s.m + w * (k1.2 + 2.0 * (k2.2 + k3.2) + k4.2),
+    }
+}
