@@ -388,11 +388,13 @@ impl Peg {
             ));
             self.unconverged_cycles = 0;
         }
+        let mut retargeted = false;
         if !solution.feasible
             && !self.said_no_abort_orbit
             && let Some(abort) = self.settings.abort_to_orbit
         {
             solution = self.abort_to_orbit(&abort, &plan, t, state, ctx, solution);
+            retargeted = true;
         }
         if !solution.feasible && !self.said_out_of_reach {
             self.said_out_of_reach = true;
@@ -412,13 +414,19 @@ impl Peg {
         if active && solution.time_to_go_s < self.settings.terminal_freeze_s {
             self.mode = Mode::Terminal;
         }
-        if solution.feasible {
+        // A path to keep the solution along, if the next cycle would pose the same problem:
+        // not after a re-targeting (the next cycle solves for the lower orbit afresh).
+        if solution.feasible && !retargeted {
+            let cutoff_s = (solution.epoch_s + solution.time_to_go_s).max(t);
+            let next = abort::insertion_target(ctx.body, self.target(ctx), ctx.launch, cutoff_s);
             self.path = Some(Path::new(
                 &solution,
                 t,
                 state,
                 plan.burns[0],
                 self.rated(ctx),
+                &target,
+                &next,
             ));
         }
         self.solution = Some(solution);

@@ -19,8 +19,10 @@
 //!                                      radially, 3 to cover J2) on the position miss over t_go
 //! ```
 //!
-//! The solution is kept when its own converged miss plus (e_v, e_r) still meets the cycle's
-//! tolerances: the kept solution is then a converged solution from the current state, so the
+//! The solution is kept when its own converged miss, plus (e_v, e_r), plus how far the target
+//! it was solved for is from the one a cycle would solve for now (a plane that moves with the
+//! cutoff time: the first solution from the pad aims at the plane of now), still meets the
+//! cycle's tolerances: the kept solution is then a converged solution from the current state, so the
 //! invariant "only a converged solution is flown" holds. A flight whose truth differs from the
 //! model (drag, an ambient-pressure loss, a vehicle guidance does not know, a rigid body's
 //! attitude lag) leaves the path by far more in one cycle and is solved every cycle.
@@ -28,7 +30,7 @@
 use nalgebra::Vector3;
 
 use super::plan::Burn;
-use super::solver::{self, PegSolution};
+use super::solver::{self, CutoffTarget, PegSolution};
 use crate::body::Body;
 use crate::state::State;
 
@@ -52,17 +54,25 @@ pub struct Path {
     rated: (f64, f64),
     /// Time to go of the solution when it was solved (s).
     solved_time_to_go_s: f64,
+    /// How far the solution's cutoff may miss the target a cycle would solve for now, which
+    /// is the target at the solution's own predicted cutoff time ([`CutoffTarget::miss_against`]
+    /// of the target it was solved for): (velocity m/s, position m).
+    target_miss: (f64, f64),
 }
 
 impl Path {
-    /// The path of `solution`, solved at mission time `t` from `state`, flying `burn` of a
-    /// vehicle whose burning stage is rated (`thrust_n`, `exhaust_velocity_m_s`).
+    /// The path of `solution`, solved at mission time `t` from `state` for `solved_for`,
+    /// flying `burn` of a vehicle whose burning stage is rated (`thrust_n`,
+    /// `exhaust_velocity_m_s`); `next_target`, the target the next cycle would solve for
+    /// (the target at the solution's predicted cutoff: the same, but for a plane that moves).
     pub fn new(
         solution: &PegSolution,
         t: f64,
         state: &State,
         burn: Burn,
         rated: (f64, f64),
+        solved_for: &CutoffTarget,
+        next_target: &CutoffTarget,
     ) -> Path {
         Path {
             state: *state,
@@ -70,6 +80,7 @@ impl Path {
             burn,
             rated,
             solved_time_to_go_s: solution.time_to_go_s,
+            target_miss: solved_for.miss_against(next_target),
         }
     }
 
@@ -103,6 +114,7 @@ impl Path {
         let gradient = 3.0 * body.gm_m3_s2 / (r2 * r2.sqrt());
         let e_v = dv_e + gradient * time_to_go_s * e_r;
         let (miss_v, miss_r, miss_free) = solution.residual();
+        let (miss_v, miss_r) = (miss_v + self.target_miss.0, miss_r + self.target_miss.1);
         let on = miss_v + e_v < solver::VELOCITY_TOLERANCE_M_S
             && miss_free + e_v < solver::VELOCITY_TOLERANCE_M_S
             && miss_r + e_r < solver::POSITION_TOLERANCE_M;

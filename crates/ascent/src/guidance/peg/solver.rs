@@ -106,6 +106,37 @@ struct Conditions {
 }
 
 impl CutoffTarget {
+    /// How far a cutoff that meets this target can miss `other` at most: (velocity m/s,
+    /// position m). Between insertions, a tilt |Δn̂| of the plane moves the cutoff position
+    /// by at most R |Δn̂| and the velocity by V |Δn̂|, a change of radius, speed or flight-path
+    /// angle by itself; between other targets, nothing if they are the same, else infinite.
+    pub fn miss_against(&self, other: &CutoffTarget) -> (f64, f64) {
+        match (*self, *other) {
+            (
+                CutoffTarget::Insertion {
+                    radius_m: r1,
+                    speed_m_s: v1,
+                    flight_path_angle_rad: g1,
+                    plane_normal: n1,
+                },
+                CutoffTarget::Insertion {
+                    radius_m: r2,
+                    speed_m_s: v2,
+                    flight_path_angle_rad: g2,
+                    plane_normal: n2,
+                },
+            ) => {
+                let tilt = (n1.normalize() - n2.normalize()).norm();
+                (
+                    (v1 - v2).abs() + v1.max(v2) * (tilt + (g1 - g2).abs()),
+                    (r1 - r2).abs() + r1.max(r2) * tilt,
+                )
+            }
+            _ if self == other => (0.0, 0.0),
+            _ => (f64::INFINITY, f64::INFINITY),
+        }
+    }
+
     fn conditions(&self, predicted: &Vector3<f64>) -> Conditions {
         match *self {
             CutoffTarget::Insertion {
