@@ -477,3 +477,122 @@ fn a_solution_handed_across_staging_starts_the_next_stage_warm() {
     assert!((warm.time_to_go_s - cold.time_to_go_s).abs() < 1e-6);
     assert!((warm.delta_v_to_go_m_s - cold.delta_v_to_go_m_s).abs() < 1e-6);
 }
+
+/// Stage 2 of `seed-peg` from its MECO, PEG driven cycle by cycle. The first cycle solves; one
+/// second later the state flown on that steering (integrated by adaptive DOP853 at 1e-12, the
+/// truth) is on the solution's path, so the cycle keeps the solution and predicts nothing; an
+/// independent cold solve from that state finds the same steering and cutoff, within the
+/// corrector's tolerance. Off the path it solves: after
+/// a 1 mm/s kick (over the 200 s to go, 0.2 m of cutoff position against the 1 mm tolerance),
+/// and after an engine out (the plan changed, though the state has not moved yet).
+#[test]
+fn a_cycle_on_the_solutions_path_keeps_it_and_one_off_it_solves() {
+    use ascent::guidance::peg::{Peg, PegSettings};
+    use ascent::guidance::{FlightContext, Guidance, Transition};
+
+    let m = mission(SEED_PEG);
+    let flight = m.fly(&ascent::FlyOptions::SUMMARY_ONLY).unwrap();
+    let meco = flight.meco.as_ref().unwrap();
+    let t0 = meco.time_s;
+    let lit = State {
+        m: m.vehicle.ignition_mass_kg(1),
+        ..meco.state
+    };
+    let frame = m.launch_frame();
+    let body = &m.environment.body;
+    let ctx = FlightContext {
+        body,
+        launch: &frame,
+        target: &m.guidance.target,
+        vehicle: &m.vehicle,
+        stage_index: 1,
+        ignition_time_s: t0,
+    };
+    let mut peg = Peg::new(PegSettings {
+        cycle_s: 1.0,
+        terminal_freeze_s: 10.0,
+        free_range: FreeRange::Transversality,
+        liftoff: None,
+        vehicle_model: None,
+        abort_to_orbit: None,
+    });
+    assert_eq!(peg.start(t0, &lit, &ctx), Transition::Continue);
+    assert_eq!(peg.cycle_counts(), (0, 1));
+    let solved = peg.solution().unwrap().clone();
+
+    // The truth: gravity and the stage's full thrust along PEG's steering, for one cycle.
+    let stage = &m.vehicle.stages[1];
+    let (thrust, ve) = (stage.thrust_n(), stage.exhaust_velocity_m_s());
+    let rhs = |t: f64, y: &[f64; 7], dy: &mut [f64; 7]| {
+        let s = State::from_vector(y);
+        let a = body.gravity(&s.r) + thrust / s.m * peg.steer(t, &s, &ctx).direction;
+        *dy = [s.v.x, s.v.y, s.v.z, a.x, a.y, a.z, -thrust / ve];
+    };
+    let options = ode::Options {
+        rtol: 1e-12,
+        atol: 1e-12,
+        ..ode::Options::default()
+    };
+    let flown = ode::integrate(
+        &rhs,
+        t0,
+        lit.to_vector(),
+        t0 + 1.0,
+        &[],
+        &options,
+        &mut |_| {},
+    )
+    .unwrap();
+    let t1 = flown.t;
+    let on_path = State::from_vector(&flown.y);
+
+    let mut kept = peg.clone();
+    assert_eq!(kept.on_event(0, t1, &on_path, &ctx), Transition::Continue);
+    assert_eq!(kept.cycle_counts(), (1, 1), "kept, solved");
+    let k = kept.solution().unwrap();
+    assert_eq!(k, &solved, "the kept steering is the solution of t0");
+    let plan = BurnPlan::from_vehicle(&m.vehicle, 1, on_path.m);
+    let target = ascent::guidance::peg::insertion_target(&ctx, t0 + solved.time_to_go_s);
+    let cold = solver::solve(
+        body,
+        &target,
+        &plan,
+        FreeRange::Transversality,
+        t1,
+        &on_path,
+        None,
+    );
+    assert!(cold.converged && cold.feasible, "{cold:?}");
+    let flown_dv = ve * (lit.m / on_path.m).ln();
+    let dt_go = cold.time_to_go_s - (solved.time_to_go_s - (t1 - t0));
+    let ddv = cold.delta_v_to_go_m_s - (solved.delta_v_to_go_m_s - flown_dv);
+    // Within the corrector's own 1e-5 m/s (2e-6 s of burn at 5 m/s²); measured 2.5e-8 s,
+    // 1.6e-7 m/s and 9e-10 rad.
+    assert!(dt_go.abs() < 2e-6, "t_go differs by {dt_go:e} s");
+    assert!(ddv.abs() < 1e-5, "Δv to go differs by {ddv:e} m/s");
+    for tau in [0.0, 50.0, 100.0, 150.0] {
+        // The chord between unit vectors: the angle, resolved below acos's 1e-8.
+        let angle = (cold.direction(t1 + tau) - solved.direction(t1 + tau)).norm();
+        assert!(angle < 1e-8, "τ = {tau} s: {angle:e} rad apart");
+    }
+
+    // Off the path: a 1 mm/s kick.
+    let mut kicked = peg.clone();
+    let off = State {
+        v: on_path.v + Vector3::new(0.0, 0.0, 1e-3),
+        ..on_path
+    };
+    assert_eq!(kicked.on_event(0, t1, &off, &ctx), Transition::Continue);
+    assert_eq!(kicked.cycle_counts(), (0, 2), "kept, solved");
+
+    // An engine out at the cycle: the state is still on the path, the plan is not.
+    let mut one_engine = m.vehicle.clone();
+    one_engine.stages[1].engine_count = 1;
+    let failed = FlightContext {
+        vehicle: &one_engine,
+        ..ctx
+    };
+    let mut out = peg.clone();
+    out.on_event(0, t1, &on_path, &failed);
+    assert_eq!(out.cycle_counts(), (0, 2), "kept, solved");
+}

@@ -1,8 +1,9 @@
-//! The PEG predictor's speed-up keeps the flown ascents: the orbit to 1 m and the Δv to
+//! The PEG predictor's speed-ups keep the flown ascents: the orbit to 1 m and the Δv to
 //! 0.01 m/s against the figures of the earlier predictor (fixed 40 s DOP853 steps), pinned here
-//! as the code of commit 3838a65 computed them (flown with the `fly_profile` example).
-//! Each figure of the ascent is a different function of the steering flown, so a predictor that
-//! steered differently would move them.
+//! as the code of commit 3838a65 computed them, and against the figures of commit b7e1fea,
+//! which solved every guidance cycle (before cycles on the solution's path kept it; `peg::path`)
+//! (both flown with the `fly_profile` example). Each figure of the ascent is a different
+//! function of the steering flown, so a predictor that steered differently would move them.
 
 use crate::common::*;
 
@@ -38,9 +39,59 @@ const PINNED: [(&str, &str, f64, f64, f64, f64, f64); 3] = [
     ),
 ];
 
+/// The same with every cycle solved (commit b7e1fea), and the rendezvous ascent to the ERV's
+/// plane, whose target plane moves with the predicted cutoff time.
+const EVERY_CYCLE: [(&str, &str, f64, f64, f64, f64, f64); 4] = [
+    (
+        "seed-peg",
+        include_str!("../../../../examples/seed-peg.toml"),
+        530.0927583578047,
+        4142.945958319604,
+        3_596_190.001_062_461,
+        199_999.999_837_513_54,
+        200_000.002_287_406_5,
+    ),
+    (
+        "seed-peg-coast",
+        include_str!("../../../../examples/seed-peg-coast.toml"),
+        832.2111466821997,
+        3838.2360108175935,
+        3_596_189.999_882_557_5,
+        199_999.999_537_737_58,
+        200_000.000_227_374_95,
+    ),
+    (
+        "atlas-v-core-peg",
+        include_str!("../../../../examples/atlas-v-core-peg.toml"),
+        915.2253554248824,
+        9970.834915059833,
+        6_570_999.996_148_008,
+        199_999.992_447_231_9,
+        199_999.999_848_786_73,
+    ),
+    (
+        "erv-rendezvous",
+        include_str!("../../../../examples/erv-rendezvous.toml"),
+        534.5597777534348,
+        4172.438619124177,
+        3_596_190.000_050_755_3,
+        199_999.998_235_704_37,
+        200_000.001_865_803_74,
+    ),
+];
+
 #[test]
 fn peg_flies_the_same_orbit_and_delta_v_as_the_40_s_predictor() {
-    for (name, toml, seco_s, dv, sma, peri, apo) in PINNED {
+    check(&PINNED);
+}
+
+#[test]
+fn peg_keeping_its_solution_on_the_path_flies_as_solving_every_cycle() {
+    check(&EVERY_CYCLE);
+}
+
+fn check(pinned: &[(&str, &str, f64, f64, f64, f64, f64)]) {
+    for &(name, toml, seco_s, dv, sma, peri, apo) in pinned {
         let s = fly(&mission(toml));
         let apoapsis_m = s.apoapsis_altitude_km.unwrap() * 1e3;
         let misses = [

@@ -36,8 +36,8 @@ use crate::state::State;
 
 /// Largest step of the path's Runge–Kutta propagation (s). Over one second the powered
 /// dynamics change on scales of minutes (τ = m/ṁ, the orbital rate), so the step's error,
-/// O((h/T)⁵) of the thrust acceleration, is below 10⁻¹⁰ m/s per cycle
-/// (`tests::the_path_propagates_as_the_adaptive_integrator_does`).
+/// O((h/T)⁵) of the thrust acceleration, is about 2·10⁻¹¹ m/s per cycle, 10⁵ times below
+/// what the on-path bounds resolve (`tests::the_path_propagates_as_the_adaptive_integrator_does`).
 const REFERENCE_STEP_S: f64 = 1.0;
 
 /// The model's state along a kept solution, at the last cycle that was on its path.
@@ -179,5 +179,78 @@ fn rk4_step(body: &Body, burn: &Burn, solution: &PegSolution, t: f64, s: &State,
         r: s.r + w * (k1.0 + 2.0 * (k2.0 + k3.0) + k4.0),
         v: s.v + w * (k1.1 + 2.0 * (k2.1 + k3.1) + k4.1),
         m: s.m + w * (k1.2 + 2.0 * (k2.2 + k3.2) + k4.2),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::guidance::peg::plan::BurnPlan;
+    use crate::guidance::peg::solver::{self, FreeRange};
+    use crate::{FlyOptions, Scenario};
+
+    #[test]
+    fn the_path_propagates_as_the_adaptive_integrator_does() {
+        // Stage 2 of `seed-peg` from its MECO under its first solution: the path carried
+        // cycle by cycle (100 RK4 steps of 1 s) against one adaptive DOP853 integration of the
+        // same dynamics at 1e-13. The on-path bounds are 1e-3 m of t_go δv over up to 500 s to
+        // go, 2e-6 m/s: the path must stay far closer than that (measured: 1.7e-9 m/s and
+        // 3.5e-7 m after 100 s).
+        let text = include_str!("../../../../../examples/seed-peg.toml");
+        let m = Scenario::from_toml(text).unwrap().to_mission().unwrap();
+        let flight = m.fly(&FlyOptions::SUMMARY_ONLY).unwrap();
+        let meco = flight.meco.as_ref().unwrap();
+        let (t0, body) = (meco.time_s, &m.environment.body);
+        let state = State {
+            m: m.vehicle.ignition_mass_kg(1),
+            ..meco.state
+        };
+        let plan = BurnPlan::from_vehicle(&m.vehicle, 1, state.m);
+        let target =
+            super::super::abort::insertion_target(body, &m.guidance.target, &m.launch_frame(), t0);
+        let solution = solver::solve(
+            body,
+            &target,
+            &plan,
+            FreeRange::Transversality,
+            t0,
+            &state,
+            None,
+        );
+        assert!(solution.converged);
+        let burn = plan.burns[0];
+        let mut path = Path::new(&solution, t0, &state, burn, (0.0, 0.0), &target, &target);
+        for k in 1..=100 {
+            path.state = path.propagate(body, &solution, t0 + k as f64);
+            path.time_s = t0 + k as f64;
+        }
+        let rhs = |t: f64, y: &[f64; 7], dy: &mut [f64; 7]| {
+            let (dr, dv, dm) = derivative(body, &burn, &solution, t, &State::from_vector(y));
+            *dy = [dr.x, dr.y, dr.z, dv.x, dv.y, dv.z, dm];
+        };
+        let options = ode::Options {
+            rtol: 1e-13,
+            atol: 1e-13,
+            ..ode::Options::default()
+        };
+        let y = ode::integrate(
+            &rhs,
+            t0,
+            state.to_vector(),
+            t0 + 100.0,
+            &[],
+            &options,
+            &mut |_| {},
+        )
+        .unwrap()
+        .y;
+        let truth = State::from_vector(&y);
+        let (dr, dv) = (
+            (path.state.r - truth.r).norm(),
+            (path.state.v - truth.v).norm(),
+        );
+        assert!(dr < 1e-6, "position {dr:e} m");
+        assert!(dv < 1e-8, "velocity {dv:e} m/s");
+        assert!((path.state.m - truth.m).abs() < 1e-9);
     }
 }
