@@ -284,7 +284,12 @@ impl Peg {
     /// re-solved as finely as the cycles would) and in the last cycles before the terminal
     /// freeze, so that the freeze starts on the same cycle's fresh solution as it would.
     fn keeps_solution(&mut self, t: f64, state: &State, ctx: &FlightContext) -> bool {
-        if !matches!(self.mode, Mode::Active)
+        // UPFG's free-range rule, λ̇ ⊥ λ, holds of the steering as expressed about the cycle's
+        // own J/L, not of the path: re-expressed at a later cycle the kept steering breaks it,
+        // and the re-solve is a different steering (13.5 m/s of Δv on `seed-peg`). Only the
+        // transversality condition, a condition at the cutoff, is the path's.
+        if self.settings.free_range != FreeRange::Transversality
+            || !matches!(self.mode, Mode::Active)
             || !self.converged
             || self.unconverged_cycles > 0
             || self.carried_flown_m_s.is_some()
