@@ -16,6 +16,22 @@
 //!   next stage's ignition (`ignition_delay_s`), and each later stage at its own thrust, Isp and
 //!   mass. Between cycles the steering is that fixed function of time, so the dynamics are smooth
 //!   and the flight does not depend on where the integrator's steps fall.
+//! - **A cycle on the solution's path keeps it** (fewer corrector iterations once converged:
+//!   none). A converged solution is a fixed steering function of time; when the flight at a
+//!   cycle is where guidance's own model says that steering takes it ([`path`]: the model's
+//!   state carried from cycle to cycle by RK4, the deviation bounded against the corrector's
+//!   tolerances together with the solution's own miss), solving again would pose the same
+//!   problem, so the cycle keeps the solution and predicts nothing. It solves instead when the
+//!   flight is off the path (drag, an ambient-pressure loss, a vehicle guidance does not know,
+//!   a rigid body's attitude lag: such flights solve every cycle, as they always did), when
+//!   the plan's stage has changed (an engine out), on the first cycle of a stage, after a
+//!   re-targeting, under UPFG's free-range rule (a condition of the steering's expression at
+//!   the epoch, not of the path), and on a schedule that keeps the end as exact as a solve
+//!   every cycle: once the time-to-go has halved since the last solve (the predictor's
+//!   discretisation error shrinks with it) and on the cycles before the terminal freeze, so
+//!   that the freeze starts on the same cycle's fresh solution. On `seed-peg` 9 of 518 cycles
+//!   solve (0.08 predictions a cycle, against 1.05 solving every cycle); the kept solution is
+//!   a converged solution from the current state, so only converged solutions are flown still.
 //! - **Terminal freeze**: once the time-to-go is below `terminal_freeze_s`, the steering of the
 //!   last cycle is held (re-solving on a vanishing time-to-go is ill-conditioned). The
 //!   time-to-go is the guidance's own: under a g-load limit the plan's burns are flown at the

@@ -35,7 +35,8 @@
 //!   the miss shrinks by less than the correction) and not at all from a cold start on the pad.
 //!   Here the six conditions are solved to tolerance every cycle by Newton's method: a
 //!   finite-difference Jacobian on a cold start, Broyden updates after, carried from cycle to
-//!   cycle. Warm-started, one prediction per cycle usually suffices.
+//!   cycle. Warm-started, one prediction per cycle usually suffices, and a cycle on the
+//!   converged solution's path solves nothing ([`super::path`]).
 //! - **Free range by transversality** (the default). UPFG closes the free downrange
 //!   component of r_go by asking λ̇ ⊥ λ, a convenient choice. The optimality condition of a
 //!   free insertion point is instead transversality (Bryson & Ho, *Applied Optimal Control*,
