@@ -7,25 +7,27 @@
 //! flight is on that path, solving again from there poses the same problem and has the same
 //! solution, up to the predictor's own discretisation error. [`Path`] carries the model's state
 //! along the path from cycle to cycle (classical Runge–Kutta of order 4 at steps of at most
-//! `REFERENCE_STEP_S`), and [`Path::on_path`] bounds the miss that flying the kept solution on
+//! `REFERENCE_STEP_S`), and [`Path::check`] bounds the miss that flying the kept solution on
 //! from the flight's actual state adds to its converged miss, to first order in the deviation
 //! (δr, δv, δm) from the path, with t_go the time to go (module documentation of
 //! [`super::solver`] for the miss):
 //!
 //! ```text
-//! δv_e = |δv| + v_e |δm| / m          a mass deviation moves the cutoff by that Δv (v_e ln(m₀/m))
-//! e_r  = |δr| + t_go δv_e             position at cutoff, under a short arc's Φ ≈ [[I, t_go], [0, I]]
-//! e_v  = δv_e + 3 (μ/|r|³) t_go e_r   velocity at cutoff: the gravity gradient (at most 2μ/|r|³
-//!                                      radially, 3 to cover J2) on the position miss over t_go
+//! δv_e = |δv| + v_e |δm| / m         a mass deviation moves the cutoff by that Δv (v_e ln(m₀/m))
+//! e_r  = |δr| + t_go δv_e            position at cutoff (a short arc: Φ ≈ [[I, t_go], [0, I]])
+//! e_v  = δv_e + 3 (μ/|r|³) t_go e_r  velocity at cutoff: the gravity gradient (at most 2μ/|r|³
+//!                                    radially, 3 to cover J2) on the position miss over t_go
 //! ```
 //!
 //! The solution is kept when its own converged miss, plus (e_v, e_r), plus how far the target
 //! it was solved for is from the one a cycle would solve for now (a plane that moves with the
 //! cutoff time: the first solution from the pad aims at the plane of now), still meets the
-//! cycle's tolerances: the kept solution is then a converged solution from the current state, so the
-//! invariant "only a converged solution is flown" holds. A flight whose truth differs from the
-//! model (drag, an ambient-pressure loss, a vehicle guidance does not know, a rigid body's
-//! attitude lag) leaves the path by far more in one cycle and is solved every cycle.
+//! cycle's tolerances: the kept solution is then a converged solution from the current state,
+//! so the invariant "only a converged solution is flown" holds. A flight whose truth differs
+//! from the model (drag, an ambient-pressure loss, a vehicle guidance does not know, a rigid
+//! body's attitude lag) leaves the path by far more in one cycle and is solved every cycle.
+//! When a cycle must solve whatever the path says (a stage's first cycle, the refresh schedule,
+//! UPFG's rule) is the law's decision ([`super::Peg`]).
 
 use nalgebra::Vector3;
 
