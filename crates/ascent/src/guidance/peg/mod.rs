@@ -16,6 +16,22 @@
 //!   next stage's ignition (`ignition_delay_s`), and each later stage at its own thrust, Isp and
 //!   mass. Between cycles the steering is that fixed function of time, so the dynamics are smooth
 //!   and the flight does not depend on where the integrator's steps fall.
+//! - **A cycle on the solution's path keeps it** (fewer corrector iterations once converged:
+//!   none). A converged solution is a fixed steering function of time; when the flight at a
+//!   cycle is where guidance's own model says that steering takes it ([`path`]: the model's
+//!   state carried from cycle to cycle by RK4, the deviation bounded against the corrector's
+//!   tolerances together with the solution's own miss), solving again would pose the same
+//!   problem, so the cycle keeps the solution and predicts nothing. It solves instead when the
+//!   flight is off the path (drag, an ambient-pressure loss, a vehicle guidance does not know,
+//!   a rigid body's attitude lag: such flights solve every cycle, as they always did), when
+//!   the plan's stage has changed (an engine out), on the first cycle of a stage, after a
+//!   re-targeting, under UPFG's free-range rule (a condition of the steering's expression at
+//!   the epoch, not of the path), and on a schedule that keeps the end as exact as a solve
+//!   every cycle: once the time-to-go has halved since the last solve (the predictor's
+//!   discretisation error shrinks with it) and on the cycles before the terminal freeze, so
+//!   that the freeze starts on the same cycle's fresh solution. On `seed-peg` 9 of 518 cycles
+//!   solve (0.08 predictions a cycle, against 1.05 solving every cycle); the kept solution is
+//!   a converged solution from the current state, so only converged solutions are flown still.
 //! - **Terminal freeze**: once the time-to-go is below `terminal_freeze_s`, the steering of the
 //!   last cycle is held (re-solving on a vanishing time-to-go is ill-conditioned). The
 //!   time-to-go is the guidance's own: under a g-load limit the plan's burns are flown at the
@@ -46,6 +62,7 @@
 //! inclination through the pad, or a target vehicle's), else the launch plane.
 
 pub mod abort;
+pub mod path;
 pub mod plan;
 pub mod solver;
 
@@ -59,6 +76,7 @@ use crate::state::State;
 use crate::vehicle::Vehicle;
 use abort::CycleInputs;
 pub use abort::{AbortOrbit, AbortToOrbit};
+use path::Path;
 use plan::BurnPlan;
 pub use solver::{CutoffTarget, FreeRange, PegSolution};
 
@@ -218,6 +236,11 @@ pub struct Peg {
     retarget: Option<TargetOrbit>,
     /// Whether an abort to orbit found no safe orbit within reach (and so searches no more).
     said_no_abort_orbit: bool,
+    /// The path the flown solution predicts, while the flight is on it ([`path`]).
+    path: Option<Path>,
+    /// Cycles that kept their solution and cycles that solved, in this stage.
+    kept_cycles: usize,
+    solved_cycles: usize,
     notes: Vec<String>,
 }
 
@@ -249,8 +272,58 @@ impl Peg {
             said_out_of_reach: false,
             retarget: None,
             said_no_abort_orbit: false,
+            path: None,
+            kept_cycles: 0,
+            solved_cycles: 0,
             notes: Vec::new(),
         }
+    }
+
+    /// Cycles of this stage that kept the last solution (the flight on its path) and cycles
+    /// that solved.
+    pub fn cycle_counts(&self) -> (usize, usize) {
+        (self.kept_cycles, self.solved_cycles)
+    }
+
+    /// The rated thrust and exhaust velocity of the burning stage in the vehicle guidance
+    /// plans with.
+    fn rated(&self, ctx: &FlightContext) -> (f64, f64) {
+        let vehicle = self.settings.vehicle_model.as_ref().unwrap_or(ctx.vehicle);
+        let stage = &vehicle.stages[ctx.stage_index];
+        (stage.thrust_n(), stage.exhaust_velocity_m_s())
+    }
+
+    /// Whether the cycle at `t` keeps the flown solution: PEG active on a converged, feasible
+    /// solution of an unchanged stage, the flight on the solution's path ([`path`]), and no
+    /// refresh due. A refresh is due once the time to go has halved since the solve (the
+    /// predictor's discretisation error shrinks with the time to go, so the solution flown is
+    /// re-solved as finely as the cycles would) and in the last cycles before the terminal
+    /// freeze, so that the freeze starts on the same cycle's fresh solution as it would.
+    fn keeps_solution(&mut self, t: f64, state: &State, ctx: &FlightContext) -> bool {
+        // UPFG's free-range rule, λ̇ ⊥ λ, holds of the steering as expressed about the cycle's
+        // own J/L, not of the path: re-expressed at a later cycle the kept steering breaks it,
+        // and the re-solve is a different steering (13.5 m/s of Δv on `seed-peg`). Only the
+        // transversality condition, a condition at the cutoff, is the path's.
+        if self.settings.free_range != FreeRange::Transversality
+            || !matches!(self.mode, Mode::Active)
+            || !self.converged
+            || self.unconverged_cycles > 0
+            || self.carried_flown_m_s.is_some()
+        {
+            return false;
+        }
+        let rated = self.rated(ctx);
+        let (Some(path), Some(solution)) = (&mut self.path, &self.solution) else {
+            return false;
+        };
+        let time_to_go_s = solution.time_to_go_s - (t - solution.epoch_s);
+        if time_to_go_s <= 0.5 * path.solved_time_to_go_s()
+            || time_to_go_s < self.settings.terminal_freeze_s + self.settings.cycle_s
+            || !path.same_stage(rated)
+        {
+            return false;
+        }
+        path.check(ctx.body, solution, t, state, time_to_go_s)
     }
 
     /// The steering flown, if PEG has engaged: the last converged solution (see
@@ -290,6 +363,17 @@ impl Peg {
 
     /// One guidance cycle at this state.
     fn cycle(&mut self, t: f64, state: &State, ctx: &FlightContext) -> Transition {
+        if self.keeps_solution(t, state, ctx) {
+            self.kept_cycles += 1;
+            self.last_cycle_s = t;
+            self.next_cycle_s = t + self.settings.cycle_s;
+            if self.cutoff_mass_kg.is_some_and(|m| state.m <= m) {
+                return Transition::Cutoff;
+            }
+            return Transition::Continue;
+        }
+        self.path = None;
+        self.solved_cycles += 1;
         let plan = self.plan(state, ctx);
         // The cutoff time as the last solution predicted it (now, before any).
         let cutoff_time_s = self
@@ -325,11 +409,13 @@ impl Peg {
             ));
             self.unconverged_cycles = 0;
         }
+        let mut retargeted = false;
         if !solution.feasible
             && !self.said_no_abort_orbit
             && let Some(abort) = self.settings.abort_to_orbit
         {
             solution = self.abort_to_orbit(&abort, &plan, t, state, ctx, solution);
+            retargeted = true;
         }
         if !solution.feasible && !self.said_out_of_reach {
             self.said_out_of_reach = true;
@@ -348,6 +434,21 @@ impl Peg {
             .then(|| state.m * (-solution.delta_v_to_go_m_s / current.exhaust_velocity_m_s).exp());
         if active && solution.time_to_go_s < self.settings.terminal_freeze_s {
             self.mode = Mode::Terminal;
+        }
+        // A path to keep the solution along, if the next cycle would pose the same problem:
+        // not after a re-targeting (the next cycle solves for the lower orbit afresh).
+        if solution.feasible && !retargeted {
+            let cutoff_s = (solution.epoch_s + solution.time_to_go_s).max(t);
+            let next = abort::insertion_target(ctx.body, self.target(ctx), ctx.launch, cutoff_s);
+            self.path = Some(Path::new(
+                &solution,
+                t,
+                state,
+                plan.burns[0],
+                self.rated(ctx),
+                &target,
+                &next,
+            ));
         }
         self.solution = Some(solution);
         self.converged = true;
@@ -570,6 +671,7 @@ impl Guidance for Peg {
             return;
         }
         self.solution = Some(handover.solution);
+        self.path = None;
         self.retarget = handover.target;
         self.converged = true;
         self.carried_flown_m_s = Some(handover.flown_since_m_s);

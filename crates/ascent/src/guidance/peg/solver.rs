@@ -35,7 +35,8 @@
 //!   the miss shrinks by less than the correction) and not at all from a cold start on the pad.
 //!   Here the six conditions are solved to tolerance every cycle by Newton's method: a
 //!   finite-difference Jacobian on a cold start, Broyden updates after, carried from cycle to
-//!   cycle. Warm-started, one prediction per cycle usually suffices.
+//!   cycle. Warm-started, one prediction per cycle usually suffices, and a cycle on the
+//!   converged solution's path solves nothing ([`super::path`]).
 //! - **Free range by transversality** (the default). UPFG closes the free downrange
 //!   component of r_go by asking λ̇ ⊥ λ, a convenient choice. The optimality condition of a
 //!   free insertion point is instead transversality (Bryson & Ho, *Applied Optimal Control*,
@@ -63,8 +64,8 @@ const PREDICTOR_STEP_S: f64 = 120.0;
 const PREDICTOR_MIN_STEPS: f64 = 4.0;
 
 /// Convergence of one cycle: velocity miss (m/s) and constrained position miss (m).
-const VELOCITY_TOLERANCE_M_S: f64 = 1e-5;
-const POSITION_TOLERANCE_M: f64 = 1e-3;
+pub(super) const VELOCITY_TOLERANCE_M_S: f64 = 1e-5;
+pub(super) const POSITION_TOLERANCE_M: f64 = 1e-3;
 
 /// Newton steps in one cycle. Warm-started, none or one is needed; from a cold start
 /// (engagement, ignition) about five.
@@ -106,6 +107,37 @@ struct Conditions {
 }
 
 impl CutoffTarget {
+    /// How far a cutoff that meets this target can miss `other` at most: (velocity m/s,
+    /// position m). Between insertions, a tilt |Δn̂| of the plane moves the cutoff position
+    /// by at most R |Δn̂| and the velocity by V |Δn̂|, a change of radius, speed or flight-path
+    /// angle by itself; between other targets, nothing if they are the same, else infinite.
+    pub fn miss_against(&self, other: &CutoffTarget) -> (f64, f64) {
+        match (*self, *other) {
+            (
+                CutoffTarget::Insertion {
+                    radius_m: r1,
+                    speed_m_s: v1,
+                    flight_path_angle_rad: g1,
+                    plane_normal: n1,
+                },
+                CutoffTarget::Insertion {
+                    radius_m: r2,
+                    speed_m_s: v2,
+                    flight_path_angle_rad: g2,
+                    plane_normal: n2,
+                },
+            ) => {
+                let tilt = (n1.normalize() - n2.normalize()).norm();
+                (
+                    (v1 - v2).abs() + v1.max(v2) * (tilt + (g1 - g2).abs()),
+                    (r1 - r2).abs() + r1.max(r2) * tilt,
+                )
+            }
+            _ if self == other => (0.0, 0.0),
+            _ => (f64::INFINITY, f64::INFINITY),
+        }
+    }
+
     fn conditions(&self, predicted: &Vector3<f64>) -> Conditions {
         match *self {
             CutoffTarget::Insertion {
@@ -185,6 +217,9 @@ pub struct PegSolution {
     pub miss_m_s: f64,
     /// Jacobian of the miss in the scaled unknowns, for the next cycle's Newton steps.
     jacobian: Matrix6<f64>,
+    /// The miss against each tolerance: velocity |v_d − v_p| (m/s), constrained position (m),
+    /// free-range condition (m/s).
+    residual: (f64, f64, f64),
 }
 
 impl PegSolution {
@@ -198,6 +233,12 @@ impl PegSolution {
             delta_v_to_go_m_s: (self.delta_v_to_go_m_s - flown_m_s).max(0.0),
             ..self.clone()
         }
+    }
+
+    /// The miss of the three convergence tests at this solution: the velocity miss (m/s), the
+    /// vertical and out-of-plane position miss (m), the free-range condition (m/s).
+    pub fn residual(&self) -> (f64, f64, f64) {
+        self.residual
     }
 
     /// Thrust direction at mission time `t`: unit(λ + λ̇ (t − epoch − J/L)).
@@ -292,6 +333,8 @@ struct Trial {
     /// (v_d − v_p, the vertical and out-of-plane position miss over t_go, the free-range
     /// condition): zero at the solution (m/s).
     miss: Vector6<f64>,
+    /// The miss against each tolerance ([`PegSolution::residual`]).
+    residual: (f64, f64, f64),
     converged: bool,
 }
 
@@ -331,9 +374,14 @@ impl Cycle<'_> {
             dr.dot(&c.normal) / t_go,
             -free_condition * self.rate_scale_m,
         );
-        let converged = dv.norm() < VELOCITY_TOLERANCE_M_S
-            && dr.dot(&c.vertical).hypot(dr.dot(&c.normal)) < POSITION_TOLERANCE_M
-            && miss[5].abs() < VELOCITY_TOLERANCE_M_S;
+        let residual = (
+            dv.norm(),
+            dr.dot(&c.vertical).hypot(dr.dot(&c.normal)),
+            miss[5].abs(),
+        );
+        let converged = residual.0 < VELOCITY_TOLERANCE_M_S
+            && residual.1 < POSITION_TOLERANCE_M
+            && residual.2 < VELOCITY_TOLERANCE_M_S;
         Trial {
             lambda,
             lambda_dot,
@@ -341,6 +389,7 @@ impl Cycle<'_> {
             schedule,
             predicted,
             miss,
+            residual,
             converged,
         }
     }
@@ -540,5 +589,6 @@ fn newton(
         predictions: cycle.predictions,
         miss_m_s: size(&trial.miss),
         jacobian,
+        residual: trial.residual,
     }
 }
