@@ -45,12 +45,42 @@ mod events;
 mod rk;
 mod tableau;
 
-use rk::{Span, Stages, all_finite, attempt_evaluations, finish_evaluations, fsal_index};
+use rk::{
+    QuadratureStages, Span, Stages, all_finite, attempt_evaluations, finish_evaluations, fsal_index,
+};
 
-/// The right-hand side `f(t, y)` of `dy/dt = f(t, y)`.
+/// The most quadrature integrands a [`System`] may give.
+pub const QUADRATURES: usize = 4;
+
+/// Quadrature integrands `q(t, y)`, or their integrals over a step ([`DenseStep::quadrature`]).
+pub type Quadrature = [f64; QUADRATURES];
+
+/// The right-hand side `f(t, y)` of `dy/dt = f(t, y)`, and optionally quadrature integrands.
+///
+/// A quadrature integrand `q(t, y)` is integrated along the solution as the extra components
+/// `dQ/dt = q(t, y)` would be, with the step's own Runge–Kutta weights, `Q = h Σ b_j q(stage j)`
+/// (the order of the method), but outside the state: it is neither fed back nor part of the
+/// error control, so the steps and the state are those of the system without it, bit for bit.
+/// A system gives integrands of values its right-hand side computes anyway (for a rocket, its
+/// Δv budget's F/m and g·v̂), so that they cost no extra evaluation.
 pub trait System<const N: usize> {
     /// Writes `f(t, y)` into `dydt`.
     fn rhs(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]);
+
+    /// Whether the system gives quadrature integrands ([`System::rhs_quadrature`]); when it
+    /// does, [`integrate`] evaluates every stage with them. The default is `false`.
+    #[inline]
+    fn has_quadrature(&self) -> bool {
+        false
+    }
+
+    /// Writes `f(t, y)` into `dydt` (the same numbers as [`System::rhs`]) and the quadrature
+    /// integrands at `(t, y)` into `q` (unused entries left as they are). The default computes
+    /// `rhs` alone.
+    #[inline]
+    fn rhs_quadrature(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N], _q: &mut Quadrature) {
+        self.rhs(t, y, dydt);
+    }
 
     /// Writes rows of an approximation of the Jacobian ∂f/∂y at `(t, y)` (where `f = f(t, y)`
     /// is given) into `rows`: those of the components the system knows to be stiff, every other
@@ -221,6 +251,9 @@ impl std::ops::AddAssign for Stats {
 ///
 /// The interpolant is DOPRI5's `contd5` (order 4) or DOP853's `contd8` (order 7) of Hairer's
 /// codes, in the nested form `y₀ + θ(Δ + (1−θ)(F₁ + θ(F₂ + …)))` with `θ = (t − t_start)/h`.
+///
+/// When the system gives quadrature integrands ([`System::has_quadrature`]) the step also
+/// carries their integrals over it and their values at its end (zero otherwise).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DenseStep<const N: usize> {
     method: Method,
@@ -232,6 +265,10 @@ pub struct DenseStep<const N: usize> {
     y_end: [f64; N],
     /// `F₁..F₆` (DOPRI5 uses `F₁..F₃`); `F₀ = y_end − y_start`.
     coefficients: [[f64; N]; 6],
+    /// `∫ q dt` over the step, `h Σ b_j q_j` with the step's weights.
+    quadrature: Quadrature,
+    /// `q(t_end, y_end)`.
+    quadrature_end: Quadrature,
 }
 
 impl<const N: usize> DenseStep<N> {
@@ -244,6 +281,7 @@ impl<const N: usize> DenseStep<N> {
         y_start: [f64; N],
         y_end: [f64; N],
         coefficients: [[f64; N]; 6],
+        (quadrature, quadrature_end): (Quadrature, Quadrature),
     ) -> Self {
         DenseStep {
             method,
@@ -253,6 +291,8 @@ impl<const N: usize> DenseStep<N> {
             y_start,
             y_end,
             coefficients,
+            quadrature,
+            quadrature_end,
         }
     }
     #[inline]
@@ -298,6 +338,19 @@ impl<const N: usize> DenseStep<N> {
     #[inline]
     pub fn y_end(&self) -> [f64; N] {
         self.y_end
+    }
+    /// The integrals `∫ q dt` of the system's quadrature integrands over the step (signed like
+    /// `h`), by the step's own weights: DOP853's 8th-order `b`, DOPRI5's 5th-order, ROS34PW2's
+    /// 3rd-order. Zero when the system gives none.
+    #[inline]
+    pub fn quadrature(&self) -> &Quadrature {
+        &self.quadrature
+    }
+    /// The quadrature integrands at the end of the step, `q(t_end, y_end)`, from the
+    /// evaluation there that the method makes anyway. Zero when the system gives none.
+    #[inline]
+    pub fn quadrature_end(&self) -> &Quadrature {
+        &self.quadrature_end
     }
 }
 
@@ -556,7 +609,13 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
     let fsal = fsal_index(method);
 
     let mut k: Stages<N> = [[0.0; N]; 16];
-    system.rhs(t0, &y0, &mut k[0]);
+    // The quadrature integrands at each stage, when the system gives them.
+    let mut quadrature_stages: QuadratureStages = [[0.0; QUADRATURES]; 16];
+    let mut qk = system.has_quadrature().then_some(&mut quadrature_stages);
+    match qk.as_mut() {
+        Some(q) => system.rhs_quadrature(t0, &y0, &mut k[0], &mut q[0]),
+        None => system.rhs(t0, &y0, &mut k[0]),
+    }
     stats.evaluations += 1;
     if !all_finite(&k[0]) {
         return Err(Error::NonFinite { t: t0 });
@@ -620,10 +679,17 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
         attempts += 1;
         stats.evaluations += attempt_evaluations(method);
         let span = Span { t, y: &y, h, t_new };
-        let mut err = rk::attempt(method, system, span, &mut k, &mut y_new, (rtol, atol));
+        let mut err = rk::attempt(
+            method,
+            system,
+            span,
+            (&mut k, qk.as_deref_mut()),
+            &mut y_new,
+            (rtol, atol),
+        );
         if err <= 1.0 {
             stats.evaluations += finish_evaluations(method);
-            if !rk::finish(method, system, span, &mut k, &y_new) {
+            if !rk::finish(method, system, span, (&mut k, qk.as_deref_mut()), &y_new) {
                 err = f64::INFINITY;
             }
         }
@@ -656,7 +722,7 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
             h_next.abs()
         };
 
-        let step = rk::dense(method, span, &y_new, &k);
+        let step = rk::dense(method, span, &y_new, &k, qk.as_deref());
 
         // Events: sign changes over the step, located on the dense output.
         found.clear();
@@ -719,11 +785,20 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
                         h: hs,
                         t_new: f.t,
                     };
-                    let e = rk::attempt(method, system, snap, &mut k, &mut ys, (rtol, atol));
-                    if !(e.is_finite() && rk::finish(method, system, snap, &mut k, &ys)) {
+                    let e = rk::attempt(
+                        method,
+                        system,
+                        snap,
+                        (&mut k, qk.as_deref_mut()),
+                        &mut ys,
+                        (rtol, atol),
+                    );
+                    if !(e.is_finite()
+                        && rk::finish(method, system, snap, (&mut k, qk.as_deref_mut()), &ys))
+                    {
                         return Err(Error::NonFinite { t: f.t });
                     }
-                    (ys, rk::dense(method, snap, &ys, &k))
+                    (ys, rk::dense(method, snap, &ys, &k, qk.as_deref()))
                 };
                 observer(&snapped);
                 hits.push(EventHit {
@@ -747,6 +822,9 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
         t = t_new;
         y = y_new;
         k[0] = k[fsal];
+        if let Some(q) = qk.as_mut() {
+            q[0] = q[fsal];
+        }
         std::mem::swap(&mut g_prev, &mut g_new);
         if last {
             return Ok(Solution {
@@ -793,7 +871,7 @@ pub fn integrate_fixed<const N: usize, S: System<N> + ?Sized>(
             k[0] = k[fsal_index(method)];
         }
         let span = Span { t, y: &y, h, t_new };
-        rk::step(method, system, span, &mut k, &mut y_new);
+        rk::step(method, system, span, (&mut k, None), &mut y_new);
         y = y_new;
     }
     y

@@ -3,11 +3,45 @@
 //! All work arrays live on the stack; nothing here allocates.
 
 use crate::tableau::*;
-use crate::{DenseStep, Method, System};
+use crate::{DenseStep, Method, QUADRATURES, Quadrature, System};
 
 /// Stage derivatives `k_j`. DOPRI5 uses 0..7 (6 = FSAL stage `f(t + h, y_new)`); DOP853 uses
 /// 0..12 for the step, 12 for `f(t + h, y_new)` and 13..16 for the dense output.
 pub(crate) type Stages<const N: usize> = [[f64; N]; 16];
+
+/// The quadrature integrands at the stages, indexed as [`Stages`] (ROS34PW2: stage `s` at
+/// index `s`, 0..4, and `f(t + h, y_new)`'s at 5).
+pub(crate) type QuadratureStages = [Quadrature; 16];
+
+/// The stage arrays of a step: the derivatives, and the quadrature integrands when the system
+/// gives them.
+pub(crate) type StageArrays<'a, const N: usize> =
+    (&'a mut Stages<N>, Option<&'a mut QuadratureStages>);
+
+/// One evaluation into `$k[$ks]`, and the quadrature integrands into `$q[$qs]` when `$q`
+/// (an `Option<&mut QuadratureStages>`) holds them.
+macro_rules! evaluate {
+    ($system:expr, $t:expr, $y:expr, $k:expr, $ks:expr, $q:expr, $qs:expr) => {
+        match $q.as_deref_mut() {
+            Some(q) => $system.rhs_quadrature($t, $y, &mut $k[$ks], &mut q[$qs]),
+            None => $system.rhs($t, $y, &mut $k[$ks]),
+        }
+    };
+}
+
+/// `h Σ_j b[j] q_j`: the step's integral of the quadrature integrands by its weights `b`.
+#[inline(always)]
+fn integral(h: f64, b: &[f64], q: &QuadratureStages) -> Quadrature {
+    let mut acc = [0.0; QUADRATURES];
+    for (&bj, qj) in b.iter().zip(q) {
+        if bj != 0.0 {
+            for (a, &v) in acc.iter_mut().zip(qj) {
+                *a += bj * v;
+            }
+        }
+    }
+    acc.map(|a| h * a)
+}
 
 /// Number of right-hand-side evaluations of one attempted step (stage 0 is given).
 pub(crate) const fn attempt_evaluations(method: Method) -> u64 {
@@ -31,10 +65,10 @@ pub(crate) const fn finish_evaluations(method: Method) -> u64 {
 /// constants (zero terms dropped at compile time); the same operations, in the same order, as
 /// the loop `for s in first..last { k[s] = f(t + c[s] h, combine(y, h, a[s][..s], k)) }`.
 macro_rules! stages {
-    ($system:expr, $t:expr, $y:expr, $h:expr, $k:expr, $a:ident, $c:ident, $cols:tt, [$($s:literal),*]) => {
+    ($system:expr, $t:expr, $y:expr, $h:expr, ($k:expr, $q:expr), $a:ident, $c:ident, $cols:tt, [$($s:literal),*]) => {
         $(
             let ys = combine!($y, $h, $a[$s], $k, $cols);
-            $system.rhs($t + $c[$s] * $h, &ys, &mut $k[$s]);
+            evaluate!($system, $t + $c[$s] * $h, &ys, $k, $s, $q, $s);
         )*
     };
 }
@@ -89,7 +123,8 @@ macro_rules! weighted {
 /// with `J` the system's stiff rows at `(t, y)`, 0 elsewhere: `(I − hγ J) x = b` is `x_i = b_i`
 /// off the stiff rows, and on them the small system `(I − hγ J_SS) x_S = b_S + hγ J_SS̄ b_S̄`
 /// (solved by its inverse, once a step). On entry `k[0] = f(t, y)`; on exit `k[1..=4]` hold
-/// `K_1..K_4`, and `k[5]` is scratch.
+/// `K_1..K_4`, and `k[5]` is scratch. The quadrature integrands of stage `s` go to `q[s]`
+/// (quadrature components have no stiff rows, so their `K_s` is `h q_s`).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // the stiff rows index several arrays at once
 fn rosenbrock_stages<const N: usize, S: System<N> + ?Sized>(
@@ -97,7 +132,7 @@ fn rosenbrock_stages<const N: usize, S: System<N> + ?Sized>(
     t: f64,
     y: &[f64; N],
     h: f64,
-    k: &mut Stages<N>,
+    (k, mut q): StageArrays<'_, N>,
     y_new: &mut [f64; N],
 ) {
     let mut rows = crate::StiffRows::none();
@@ -160,7 +195,7 @@ fn rosenbrock_stages<const N: usize, S: System<N> + ?Sized>(
                 g[i] += ga * k[1 + j][i];
             }
         }
-        system.rhs(t + ROS34PW2_C[s] * h, &ys, &mut k[5]);
+        evaluate!(system, t + ROS34PW2_C[s] * h, &ys, k, 5, q, s);
         let jg = jv(&g);
         let mut b = [0.0; N];
         for i in 0..N {
@@ -242,14 +277,14 @@ pub(crate) fn attempt<const N: usize, S: System<N> + ?Sized>(
     method: Method,
     system: &S,
     span: Span<'_, N>,
-    k: &mut Stages<N>,
+    (k, mut q): StageArrays<'_, N>,
     y_new: &mut [f64; N],
     (rtol, atol): (f64, f64),
 ) -> f64 {
     let Span { t, y, h, t_new } = span;
     let err = match method {
         Method::Ros34pw2 => {
-            rosenbrock_stages(system, t, y, h, k, y_new);
+            rosenbrock_stages(system, t, y, h, (k, q), y_new);
             let mut sum = 0.0;
             for i in 0..N {
                 let mut e = 0.0;
@@ -267,14 +302,14 @@ pub(crate) fn attempt<const N: usize, S: System<N> + ?Sized>(
                 t,
                 y,
                 h,
-                k,
+                (k, q),
                 DP5_A,
                 DP5_C,
                 [0, 1, 2, 3, 4, 5, 6],
                 [1, 2, 3, 4, 5]
             );
             *y_new = combine!(y, h, DP5_A[6], k, [0, 1, 2, 3, 4, 5, 6]);
-            system.rhs(t_new, y_new, &mut k[6]);
+            evaluate!(system, t_new, y_new, k, 6, q, 6);
             let e = weighted!(DP5_E, k, [0, 1, 2, 3, 4, 5, 6]);
             let mut sum = 0.0;
             for i in 0..N {
@@ -289,7 +324,7 @@ pub(crate) fn attempt<const N: usize, S: System<N> + ?Sized>(
                 t,
                 y,
                 h,
-                k,
+                (k, q),
                 DOP853_A,
                 DOP853_C,
                 [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
@@ -332,26 +367,26 @@ pub(crate) fn step<const N: usize, S: System<N> + ?Sized>(
     method: Method,
     system: &S,
     span: Span<'_, N>,
-    k: &mut Stages<N>,
+    (k, mut q): StageArrays<'_, N>,
     y_new: &mut [f64; N],
 ) {
     let Span { t, y, h, t_new } = span;
     match method {
-        Method::Ros34pw2 => rosenbrock_stages(system, t, y, h, k, y_new),
+        Method::Ros34pw2 => rosenbrock_stages(system, t, y, h, (k, q), y_new),
         Method::Dp5 => {
             stages!(
                 system,
                 t,
                 y,
                 h,
-                k,
+                (k, q),
                 DP5_A,
                 DP5_C,
                 [0, 1, 2, 3, 4, 5, 6],
                 [1, 2, 3, 4, 5]
             );
             *y_new = combine!(y, h, DP5_A[6], k, [0, 1, 2, 3, 4, 5, 6]);
-            system.rhs(t_new, y_new, &mut k[6]);
+            evaluate!(system, t_new, y_new, k, 6, q, 6);
         }
         Method::Dop853 => {
             stages!(
@@ -359,7 +394,7 @@ pub(crate) fn step<const N: usize, S: System<N> + ?Sized>(
                 t,
                 y,
                 h,
-                k,
+                (k, q),
                 DOP853_A,
                 DOP853_C,
                 [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
@@ -377,24 +412,24 @@ pub(crate) fn finish<const N: usize, S: System<N> + ?Sized>(
     method: Method,
     system: &S,
     span: Span<'_, N>,
-    k: &mut Stages<N>,
+    (k, mut q): StageArrays<'_, N>,
     y_new: &[f64; N],
 ) -> bool {
     let Span { t, y, h, t_new } = span;
     match method {
         Method::Dp5 => true,
         Method::Ros34pw2 => {
-            system.rhs(t_new, y_new, &mut k[5]);
+            evaluate!(system, t_new, y_new, k, 5, q, 5);
             all_finite(&k[5])
         }
         Method::Dop853 => {
-            system.rhs(t_new, y_new, &mut k[12]);
+            evaluate!(system, t_new, y_new, k, 12, q, 12);
             stages!(
                 system,
                 t,
                 y,
                 h,
-                k,
+                (k, q),
                 DOP853_A,
                 DOP853_C,
                 [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
@@ -415,13 +450,15 @@ pub(crate) const fn fsal_index(method: Method) -> usize {
     }
 }
 
-/// Builds the continuous extension of a completed step (after [`attempt`] and [`finish`]).
+/// Builds the continuous extension of a completed step (after [`attempt`] and [`finish`]), with
+/// the quadrature's integrals over the step and its integrands at the end when `q` holds them.
 #[inline]
 pub(crate) fn dense<const N: usize>(
     method: Method,
     span: Span<'_, N>,
     y_new: &[f64; N],
     k: &Stages<N>,
+    q: Option<&QuadratureStages>,
 ) -> DenseStep<N> {
     let Span { t, y, h, t_new } = span;
     let mut c = [[0.0; N]; 6];
@@ -481,7 +518,24 @@ pub(crate) fn dense<const N: usize>(
             }
         }
     }
-    DenseStep::new(method, t, t_new, h, *y, *y_new, c)
+    let quadrature = q.map_or([[0.0; QUADRATURES]; 2], |q| {
+        let sum = match method {
+            Method::Dp5 => integral(h, &DP5_A[6], q),
+            Method::Dop853 => integral(h, &DOP853_B, q),
+            Method::Ros34pw2 => integral(h, &ROS34PW2_B, q),
+        };
+        [sum, q[fsal_index(method)]]
+    });
+    DenseStep::new(
+        method,
+        t,
+        t_new,
+        h,
+        *y,
+        *y_new,
+        c,
+        (quadrature[0], quadrature[1]),
+    )
 }
 
 /// Evaluates a continuous extension at `x = (t − t_start)/h`.

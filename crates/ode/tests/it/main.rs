@@ -7,5 +7,6 @@ mod cross_check;
 mod errors_and_stats;
 mod events;
 mod order;
+mod quadrature;
 mod scipy_reference;
 mod stiff;
