@@ -273,29 +273,6 @@ pub struct DenseStep<const N: usize> {
 
 impl<const N: usize> DenseStep<N> {
     #[inline]
-    pub(crate) fn new(
-        method: Method,
-        t_start: f64,
-        t_end: f64,
-        h: f64,
-        y_start: [f64; N],
-        y_end: [f64; N],
-        coefficients: [[f64; N]; 6],
-        (quadrature, quadrature_end): (Quadrature, Quadrature),
-    ) -> Self {
-        DenseStep {
-            method,
-            t_start,
-            t_end,
-            h,
-            y_start,
-            y_end,
-            coefficients,
-            quadrature,
-            quadrature_end,
-        }
-    }
-    #[inline]
     pub fn t_start(&self) -> f64 {
         self.t_start
     }

@@ -526,16 +526,17 @@ pub(crate) fn dense<const N: usize>(
         };
         [sum, q[fsal_index(method)]]
     });
-    DenseStep::new(
+    DenseStep {
         method,
-        t,
-        t_new,
+        t_start: t,
+        t_end: t_new,
         h,
-        *y,
-        *y_new,
-        c,
-        (quadrature[0], quadrature[1]),
-    )
+        y_start: *y,
+        y_end: *y_new,
+        coefficients: c,
+        quadrature: quadrature[0],
+        quadrature_end: quadrature[1],
+    }
 }
 
 /// Evaluates a continuous extension at `x = (t − t_start)/h`.
