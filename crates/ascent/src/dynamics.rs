@@ -31,6 +31,10 @@
 //! the jet damping of the exhaust, −ṁ l² ω across the axis, is left out: it is small against
 //! the controller's rate damping 2 ζ ω_n I, `docs/attitude.md`). A body without engines or air falls as
 //! the point mass does, term for term.
+//!
+//! Every evaluation also gives the integrands of the Δv budget ([`crate::flight::DeltaVBudget`])
+//! as `ode` quadrature components ([`budget`]), from the thrust, gravity and drag it computes
+//! anyway, so that the integrator integrates them with each step's own weights.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -44,6 +48,43 @@ use crate::control::{
 use crate::guidance::{FlightContext, Guidance, Steering};
 use crate::rigid_body::{MassProperties, RigidBody};
 use crate::state::{self, STATE_DIM, State, derivative_vector};
+
+/// Where the Δv budget's integrands sit among the quadrature components of
+/// [`EquationsOfMotion`] (`ode::System::rhs_quadrature`), with v̂ = v/|v| (0 where |v| = 0):
+/// the budget's integrals over a step are [`ode::DenseStep::quadrature`]'s entries at these
+/// indices, and the thrust acceleration at the step's end (the g-load) is
+/// [`ode::DenseStep::quadrature_end`]'s.
+pub mod budget {
+    /// |F|/m, the thrust acceleration (m/s²; 0 unpowered): the ideal Δv's integrand.
+    pub const THRUST_ACCELERATION: usize = 0;
+    /// g·v̂ (m/s²): minus the gravity loss's integrand.
+    pub const GRAVITY_ALONG_VELOCITY: usize = 1;
+    /// (|F| − F·v̂)/m (m/s²): the steering loss's integrand.
+    pub const STEERING: usize = 2;
+    /// D·v̂/m (m/s², D the aerodynamic force): minus the drag loss's integrand.
+    pub const DRAG_ALONG_VELOCITY: usize = 3;
+}
+
+/// The unit vector along a velocity, zero for a vehicle at rest (where the budget's projections
+/// vanish).
+#[inline(always)]
+fn unit_velocity(v: &Vector3<f64>) -> Vector3<f64> {
+    let speed = v.norm();
+    if speed == 0.0 {
+        Vector3::zeros()
+    } else {
+        v / speed
+    }
+}
+
+/// Writes the budget's thrust integrands ([`budget`]) of a thrust `force` (N, PCI) on a mass
+/// `m` into `q`.
+#[inline(always)]
+fn thrust_integrands(q: &mut ode::Quadrature, force: &Vector3<f64>, m: f64, v_hat: &Vector3<f64>) {
+    let accel = force.norm() / m;
+    q[budget::THRUST_ACCELERATION] = accel;
+    q[budget::STEERING] = accel - force.dot(v_hat) / m;
+}
 
 /// The engines of the burning stage under a guidance law.
 pub struct PoweredFlight<'a> {
@@ -120,14 +161,40 @@ impl EquationsOfMotion<'_> {
     /// The time derivative of the state.
     #[inline]
     pub fn derivative(&self, t: f64, state: &State) -> [f64; STATE_DIM] {
-        let mut a = self.body.gravity(&state.r);
+        self.derivative_and_budget(t, state, None)
+    }
+
+    /// The time derivative of the state, and the Δv budget's integrands ([`budget`]) into
+    /// `quadrature` when given (the same derivative either way).
+    #[inline(always)]
+    fn derivative_and_budget(
+        &self,
+        t: f64,
+        state: &State,
+        mut quadrature: Option<&mut ode::Quadrature>,
+    ) -> [f64; STATE_DIM] {
+        let gravity = self.body.gravity(&state.r);
+        let mut a = gravity;
+        let v_hat = quadrature.as_deref_mut().map(|q| {
+            let v_hat = unit_velocity(&state.v);
+            *q = [0.0; ode::QUADRATURES];
+            q[budget::GRAVITY_ALONG_VELOCITY] = gravity.dot(&v_hat);
+            v_hat
+        });
         let mut mdot = 0.0;
         if let Some((force, flow, _)) = self.thrust(t, state) {
             a += force / state.m;
             mdot = flow;
+            if let (Some(q), Some(v_hat)) = (quadrature.as_deref_mut(), &v_hat) {
+                thrust_integrands(q, &force, state.m, v_hat);
+            }
         }
         if let Some(drag) = &self.drag {
-            a += drag.force(self.body, state) / state.m;
+            let force = drag.force(self.body, state);
+            a += force / state.m;
+            if let (Some(q), Some(v_hat)) = (quadrature, &v_hat) {
+                q[budget::DRAG_ALONG_VELOCITY] = force.dot(v_hat) / state.m;
+            }
         }
         derivative_vector(&state.v, &a, -mdot)
     }
@@ -310,36 +377,59 @@ impl EquationsOfMotion<'_> {
     }
 }
 
-/// Either layout: the point-mass rates, and in the rigid-body layout the rigid body's (the
-/// translation under the gimballed thrust and the normal force, the attitude, the gimbal).
-impl<const N: usize> ode::System<N> for EquationsOfMotion<'_> {
-    #[inline]
-    fn rhs(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]) {
+impl EquationsOfMotion<'_> {
+    /// The rates of either layout into `dydt` (module documentation), and the Δv budget's
+    /// integrands ([`budget`]) into `quadrature` when given (the same rates either way).
+    #[inline(always)]
+    fn rates<const N: usize>(
+        &self,
+        t: f64,
+        y: &[f64; N],
+        dydt: &mut [f64; N],
+        mut quadrature: Option<&mut ode::Quadrature>,
+    ) {
         let (Some(body), Some(q), Some(view)) =
             (self.rigid_body, state::raw_quaternion(y), RigidView::of(y))
         else {
-            state::set_point_mass_rates(dydt, &self.derivative(t, &State::from_vector(y)));
+            let rates = self.derivative_and_budget(t, &State::from_vector(y), quadrature);
+            state::set_point_mass_rates(dydt, &rates);
             return;
         };
         let state = &view.state;
         let props = body.mass_properties(state.m);
         let (aero_force, aero_moment) = self.rigid_aero(body, &view);
-        let mut a = self.body.gravity(&state.r) + aero_force / state.m;
+        let gravity = self.body.gravity(&state.r);
+        let mut a = gravity + aero_force / state.m;
+        let v_hat = quadrature.as_deref_mut().map(|q| {
+            let v_hat = unit_velocity(&state.v);
+            *q = [0.0; ode::QUADRATURES];
+            q[budget::GRAVITY_ALONG_VELOCITY] = gravity.dot(&v_hat);
+            q[budget::DRAG_ALONG_VELOCITY] = aero_force.dot(&v_hat) / state.m;
+            v_hat
+        });
         let mut moment = body.applied_moment_n_m + aero_moment;
         let mut mdot = 0.0;
         // Engines off: the actuator centres the nozzle.
         let mut command = [0.0, 0.0];
         if let Some((force, flow, steering)) = self.thrust(t, state) {
-            match &body.control {
+            let force = match &body.control {
                 Some(control) => {
                     let g = Self::gimballed(control, &view, &props, &force, &steering.direction);
-                    a += view.body_to_pci * g.thrust_body / state.m;
+                    let along_engines = view.body_to_pci * g.thrust_body;
+                    a += along_engines / state.m;
                     moment += g.moment;
                     command = g.command;
+                    along_engines
                 }
-                None => a += force / state.m,
-            }
+                None => {
+                    a += force / state.m;
+                    force
+                }
+            };
             mdot = flow;
+            if let (Some(q), Some(v_hat)) = (quadrature, &v_hat) {
+                thrust_integrands(q, &force, state.m, v_hat);
+            }
         }
         state::set_point_mass_rates(dydt, &derivative_vector(&state.v, &a, -mdot));
         // Euler's equations with the tensor's rate: I dω/dt = M − ω × I ω − (dI/dt) ω.
@@ -351,6 +441,26 @@ impl<const N: usize> ode::System<N> for EquationsOfMotion<'_> {
             .as_ref()
             .map_or([0.0, 0.0], |c| c.gimbal_rates(&command, &view.gimbal));
         state::set_attitude_rates(dydt, &quaternion_rate(&q, omega), &omega_dot, &gimbal_rates);
+    }
+}
+
+/// Either layout: the point-mass rates, and in the rigid-body layout the rigid body's (the
+/// translation under the gimballed thrust and the normal force, the attitude, the gimbal); the
+/// Δv budget's integrands as quadrature components ([`budget`]).
+impl<const N: usize> ode::System<N> for EquationsOfMotion<'_> {
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]) {
+        self.rates(t, y, dydt, None);
+    }
+
+    #[inline]
+    fn has_quadrature(&self) -> bool {
+        true
+    }
+
+    #[inline]
+    fn rhs_quadrature(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N], q: &mut ode::Quadrature) {
+        self.rates(t, y, dydt, Some(q));
     }
 
     /// The stiff part of a controlled rigid body: the gimbal actuator. Its rate

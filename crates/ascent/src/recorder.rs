@@ -1,5 +1,5 @@
 //! What the flight records while it integrates: samples on the output grid, the Δv
-//! quadrature, the g-load maximum, and the located maxima of dynamic pressure and, when drag is
+//! budget (the integrals each step carries: [`crate::dynamics::budget`]), the g-load maximum, and the located maxima of dynamic pressure and, when drag is
 //! on, of drag, Mach number and drag-to-thrust ratio.
 //!
 //! The maxima are of the powered ascent: from lift-off to the last cutoff or burnout, coasts
@@ -8,10 +8,10 @@
 //! ascent, the whole flight of a vehicle without stages) has its own maximum of dynamic
 //! pressure, [`FlightLog::unpowered_max_q`], and no other peak.
 
-use crate::dynamics::EquationsOfMotion;
+use crate::dynamics::{EquationsOfMotion, budget};
 use crate::flight::{AeroPeaks, DeltaVBudget, EventKind, FlightEvent};
 use crate::guidance::Phase;
-use crate::numeric::{GAUSS_LEGENDRE_5, golden_section_max};
+use crate::numeric::golden_section_max;
 use crate::state::{self, State};
 use crate::trajectory::{Observables, Sample};
 
@@ -154,7 +154,9 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
             rec.air_peaks =
                 Some(AIR_PEAKS.map(|k| PeakTracker::new(t0, rec.air_peak(k, t0, &state))));
         }
-        rec.track_g(t0, y0);
+        if let Some((force, _, _)) = eom.thrust_at(t0, y0) {
+            rec.track_g(t0, force.norm() / state::mass_kg(y0));
+        }
         rec
     }
 
@@ -184,34 +186,22 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
         }
     }
 
-    fn track_g(&mut self, t: f64, y: &[f64; N]) {
-        let state = State::from_vector(y);
-        if let Some((force, _, _)) = self.eom.thrust_at(t, y) {
-            let g = force.norm() / state.m / self.obs.standard_gravity_m_s2;
-            if g > self.max_g.0 {
-                self.max_g = (g, t);
-            }
+    /// Keeps the largest g-load of a thrust acceleration `accel_m_s2` at `t`.
+    fn track_g(&mut self, t: f64, accel_m_s2: f64) {
+        let g = accel_m_s2 / self.obs.standard_gravity_m_s2;
+        if g > self.max_g.0 {
+            self.max_g = (g, t);
         }
     }
 
-    /// Adds the budget integrands at one quadrature node of weight `dt` (see [`DeltaVBudget`]).
-    fn add_budget(&mut self, t: f64, y: &[f64; N], dt: f64) {
-        let state = &State::from_vector(y);
-        let speed = state.v.norm();
-        if speed == 0.0 {
-            return;
-        }
-        let v_hat = state.v / speed;
+    /// Adds a step's integrals of the budget's integrands ([`budget`], see [`DeltaVBudget`]),
+    /// which the integrator took with the step's own weights.
+    fn add_budget(&mut self, integrals: &ode::Quadrature) {
         let b = &mut self.budget;
-        b.gravity_loss_m_s -= dt * self.eom.body.gravity(&state.r).dot(&v_hat);
-        if let Some((force, _, _)) = self.eom.thrust_at(t, y) {
-            let accel = force.norm() / state.m;
-            b.ideal_m_s += dt * accel;
-            b.steering_loss_m_s += dt * (accel - force.dot(&v_hat) / state.m);
-        }
-        if self.eom.drag.is_some() {
-            b.drag_loss_m_s -= dt * self.eom.aero_force_at(t, y).dot(&v_hat) / state.m;
-        }
+        b.ideal_m_s += integrals[budget::THRUST_ACCELERATION];
+        b.gravity_loss_m_s -= integrals[budget::GRAVITY_ALONG_VELOCITY];
+        b.steering_loss_m_s += integrals[budget::STEERING];
+        b.drag_loss_m_s -= integrals[budget::DRAG_ALONG_VELOCITY];
     }
 
     /// Takes one accepted step of the segment.
@@ -229,14 +219,13 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
             }
         }
         if self.in_budget {
-            let h = t1 - t0;
-            for (x, w) in GAUSS_LEGENDRE_5 {
-                let t = t0 + x * h;
-                self.add_budget(t, &step.eval(t), w * h);
-            }
+            self.add_budget(step.quadrature());
+        }
+        // The g-load at the step's end from the integrator's evaluation there.
+        if self.eom.powered.is_some() {
+            self.track_g(t1, step.quadrature_end()[budget::THRUST_ACCELERATION]);
         }
         let y1 = step.y_end();
-        self.track_g(t1, &y1);
         let end = State::from_vector(&y1);
         let q = self.obs.dynamic_pressure_pa(&end);
         self.peak.observe(step, q);

@@ -314,10 +314,11 @@ fn a_coast_between_stages_conserves_energy_and_ends_at_its_time() {
 
 #[test]
 fn the_delta_v_budget_closes() {
-    // ∫F/m dt = (|v_SECO| − |v_pad|) + gravity + steering + drag losses, each integral by
-    // quadrature on the dense output: the residual is quadrature error only (2e-7 m/s for the
-    // seed at rtol 1e-10, shrinking with the step length). Checked for the
-    // seed, with drag on, and with a coast between the stages.
+    // ∫F/m dt = (|v_SECO| − |v_pad|) + gravity + steering + drag losses, each integral taken
+    // with the integrator's own steps (quadrature components, `dynamics::budget`): the residual
+    // is integration error only (−3.9e-9 m/s for the seed at rtol 1e-10, −1.7e-9 with drag,
+    // −2.2e-9 with the coast; 1.9e-7 for the seed by the earlier 5-point Gauss–Legendre rule on
+    // the dense output). Checked for the seed, with drag on, and with a coast between the stages.
     let seed = seed_mission();
     let mut drag = seed.clone();
     drag.vehicle.aerodynamics = Some(ascent::vehicle::Aerodynamics {
@@ -330,7 +331,7 @@ fn the_delta_v_budget_closes() {
         let flight = mission.fly(&FlyOptions::SUMMARY_ONLY).unwrap();
         let b = flight.budget;
         assert!(
-            b.residual_m_s().abs() < 1e-5,
+            b.residual_m_s().abs() < 1e-8,
             "{name}: residual {}",
             b.residual_m_s()
         );
