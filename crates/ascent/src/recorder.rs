@@ -20,16 +20,16 @@ const PEAK_TIME_TOLERANCE_S: f64 = 1e-7;
 
 /// The running maximum of dynamic pressure over one segment, with the steps around it so that
 /// the peak can be placed on the dense output.
-struct PeakTracker<const N: usize> {
+struct PeakTracker<'a, const N: usize> {
     best_value: f64,
     best_time: f64,
-    left: Option<ode::DenseStep<N>>,
-    right: Option<ode::DenseStep<N>>,
+    left: Option<ode::DenseStep<'a, N>>,
+    right: Option<ode::DenseStep<'a, N>>,
     awaiting_right: bool,
 }
 
-impl<const N: usize> PeakTracker<N> {
-    fn new(t: f64, value: f64) -> PeakTracker<N> {
+impl<'a, const N: usize> PeakTracker<'a, N> {
+    fn new(t: f64, value: f64) -> PeakTracker<'a, N> {
         PeakTracker {
             best_value: value,
             best_time: t,
@@ -39,7 +39,7 @@ impl<const N: usize> PeakTracker<N> {
         }
     }
 
-    fn observe(&mut self, step: &ode::DenseStep<N>, value_at_end: f64) {
+    fn observe(&mut self, step: &ode::DenseStep<'a, N>, value_at_end: f64) {
         if value_at_end > self.best_value {
             self.best_value = value_at_end;
             self.best_time = step.t_end();
@@ -86,9 +86,9 @@ pub(crate) struct SegmentRecorder<'a, const N: usize> {
     in_budget: bool,
     budget: DeltaVBudget,
     max_g: (f64, f64),
-    peak: PeakTracker<N>,
+    peak: PeakTracker<'a, N>,
     /// Drag, Mach and drag-to-thrust maxima, when drag is on.
-    air_peaks: Option<[PeakTracker<N>; 3]>,
+    air_peaks: Option<[PeakTracker<'a, N>; 3]>,
 }
 
 /// The quantities whose maxima `air_peaks` locates, in its order.
@@ -205,7 +205,7 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
     }
 
     /// Takes one accepted step of the segment.
-    pub(crate) fn on_step(&mut self, step: &ode::DenseStep<N>) {
+    pub(crate) fn on_step(&mut self, step: &ode::DenseStep<'a, N>) {
         let (t0, t1) = (step.t_start(), step.t_end());
         if let Some(dt) = self.record_step_s {
             let mut k = (t0 / dt).ceil();

@@ -46,7 +46,8 @@ mod rk;
 mod tableau;
 
 use rk::{
-    QuadratureStages, Span, Stages, all_finite, attempt_evaluations, finish_evaluations, fsal_index,
+    QuadratureStages, Span, Stages, all_finite, attempt_evaluations, finish_evaluations,
+    fsal_index, interpolant_evaluations,
 };
 
 /// The most quadrature integrands a [`System`] may give.
@@ -226,13 +227,16 @@ impl Options {
 /// Work counters.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stats {
-    /// Right-hand-side evaluations (including dense-output stages and event snapping).
+    /// Right-hand-side evaluations [`integrate`] made (including event location's dense-output
+    /// stages and event snapping).
     ///
-    /// For a run without a terminal event and with finite derivatives throughout:
-    /// DOPRI5 makes `6·(accepted + rejected) + 1` evaluations and DOP853
-    /// `11·(accepted + rejected) + 4·accepted + 1`, plus 1 when the initial step is chosen by
-    /// `hinit`; a terminal event adds 6 (DOPRI5) or 15 (DOP853) for the snapping step, unless the
-    /// event falls exactly on the end of the step.
+    /// For a run without events and with finite derivatives throughout: DOPRI5 makes
+    /// `6·(accepted + rejected) + 1` evaluations and DOP853 `11·(accepted + rejected) +
+    /// accepted + 1`, plus 1 when the initial step is chosen by `hinit`. A DOP853 step in which an
+    /// event is located adds its interpolant's 3 dense-output stages; a terminal event adds 6
+    /// (DOPRI5) or 12 (DOP853) for the snapping step, unless the event falls exactly on the end of
+    /// the step (which needs neither). The dense-output stages of a step whose interior only the
+    /// observer reads ([`DenseStep::eval`]) are evaluated then, and not counted here.
     pub evaluations: u64,
     pub accepted_steps: u64,
     pub rejected_steps: u64,
@@ -254,8 +258,14 @@ impl std::ops::AddAssign for Stats {
 ///
 /// When the system gives quadrature integrands ([`System::has_quadrature`]) the step also
 /// carries their integrals over it and their values at its end (zero otherwise).
-#[derive(Clone, Debug, PartialEq)]
-pub struct DenseStep<const N: usize> {
+///
+/// The interpolant is built on the first [`DenseStep::eval`] inside the step, from the step's
+/// stages and, for DOP853, its three extra stages, evaluated then with the step's system
+/// (which is why the step borrows it): a step whose interior nobody reads costs no
+/// dense-output evaluation. The numbers are those of building it at once, bit for bit.
+#[derive(Clone)]
+pub struct DenseStep<'s, const N: usize> {
+    system: &'s dyn System<N>,
     method: Method,
     t_start: f64,
     t_end: f64,
@@ -263,15 +273,50 @@ pub struct DenseStep<const N: usize> {
     h: f64,
     y_start: [f64; N],
     y_end: [f64; N],
-    /// `F₁..F₆` (DOPRI5 uses `F₁..F₃`); `F₀ = y_end − y_start`.
-    coefficients: [[f64; N]; 6],
+    /// The stages `k_0..k_12` the interpolant is built from (DOPRI5: `k_0..k_6`; ROS34PW2:
+    /// `f(t_start, y_start)` and `f(t_end, y_end)` in `k_0` and `k_5`), on the heap and shared by
+    /// the step's clones, so that a step moves and clones at the size of its interpolant.
+    stages: std::rc::Rc<[[f64; N]; 13]>,
+    /// `F₁..F₆` (DOPRI5 uses `F₁..F₃`; `F₀ = y_end − y_start`), once built.
+    coefficients: std::cell::OnceCell<[[f64; N]; 6]>,
     /// `∫ q dt` over the step, `h Σ b_j q_j` with the step's weights.
     quadrature: Quadrature,
     /// `q(t_end, y_end)`.
     quadrature_end: Quadrature,
 }
 
-impl<const N: usize> DenseStep<N> {
+impl<const N: usize> std::fmt::Debug for DenseStep<'_, N> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DenseStep")
+            .field("method", &self.method)
+            .field("t_start", &self.t_start)
+            .field("t_end", &self.t_end)
+            .field("y_start", &self.y_start)
+            .field("y_end", &self.y_end)
+            .field("interpolated", &self.is_interpolated())
+            .finish_non_exhaustive()
+    }
+}
+
+impl<const N: usize> DenseStep<'_, N> {
+    /// Whether the interpolant has been built (by an [`DenseStep::eval`] inside the step).
+    #[inline]
+    pub fn is_interpolated(&self) -> bool {
+        self.coefficients.get().is_some()
+    }
+    /// The interpolant's coefficients, built on first use (DOP853: 3 evaluations).
+    #[inline]
+    fn coefficients(&self) -> &[[f64; N]; 6] {
+        self.coefficients.get_or_init(|| {
+            let span = rk::Span {
+                t: self.t_start,
+                y: &self.y_start,
+                h: self.h,
+                t_new: self.t_end,
+            };
+            rk::interpolant(self.method, self.system, span, &self.y_end, &self.stages)
+        })
+    }
     #[inline]
     pub fn t_start(&self) -> f64 {
         self.t_start
@@ -290,7 +335,8 @@ impl<const N: usize> DenseStep<N> {
     pub fn method(&self) -> Method {
         self.method
     }
-    /// The interpolated state at `t` (meant for `t` within the step; exact at both ends).
+    /// The interpolated state at `t` (meant for `t` within the step; exact at both ends, which
+    /// need no interpolant).
     #[inline]
     pub fn eval(&self, t: f64) -> [f64; N] {
         if t == self.t_start {
@@ -305,7 +351,7 @@ impl<const N: usize> DenseStep<N> {
             x,
             &self.y_start,
             &self.y_end,
-            &self.coefficients,
+            self.coefficients(),
         )
     }
     #[inline]
@@ -547,14 +593,14 @@ struct Found {
 /// shrunk by the controller's largest factor; [`Error::NonFinite`] is returned only when that
 /// drives the step below the smallest allowed step (`1e-14 · max(|t|, min(1, |t_end − t0|))`),
 /// which otherwise gives [`Error::StepSizeTooSmall`].
-pub fn integrate<const N: usize, S: System<N> + ?Sized>(
-    system: &S,
+pub fn integrate<'s, const N: usize, S: System<N>>(
+    system: &'s S,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
     events: &[Event<'_, N>],
     options: &Options,
-    observer: &mut dyn FnMut(&DenseStep<N>),
+    observer: &mut dyn FnMut(&DenseStep<'s, N>),
 ) -> Result<Solution<N>, Error> {
     options.validate()?;
     if !t0.is_finite() {
@@ -699,7 +745,7 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
             h_next.abs()
         };
 
-        let step = rk::dense(method, span, &y_new, &k, qk.as_deref());
+        let step = rk::dense(system, method, span, &y_new, &k, qk.as_deref());
 
         // Events: sign changes over the step, located on the dense output.
         found.clear();
@@ -715,6 +761,9 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
                 Direction::Either => rising || falling,
             };
             if fires {
+                if g1 != 0.0 && !step.is_interpolated() {
+                    stats.evaluations += interpolant_evaluations(method);
+                }
                 let te = if g1 == 0.0 {
                     t_new
                 } else {
@@ -775,7 +824,7 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
                     {
                         return Err(Error::NonFinite { t: f.t });
                     }
-                    (ys, rk::dense(method, snap, &ys, &k, qk.as_deref()))
+                    (ys, rk::dense(system, method, snap, &ys, &k, qk.as_deref()))
                 };
                 observer(&snapped);
                 hits.push(EventHit {

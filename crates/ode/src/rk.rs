@@ -52,12 +52,20 @@ pub(crate) const fn attempt_evaluations(method: Method) -> u64 {
     }
 }
 
-/// Evaluations to complete an accepted step (FSAL stage and dense-output stages).
+/// Evaluations to complete an accepted step (the stage at its end, when not FSAL).
 pub(crate) const fn finish_evaluations(method: Method) -> u64 {
     match method {
         Method::Dp5 => 0,
-        Method::Dop853 => 4,
+        Method::Dop853 => 1,
         Method::Ros34pw2 => 1,
+    }
+}
+
+/// Evaluations to build a step's interpolant (DOP853's three dense-output stages).
+pub(crate) const fn interpolant_evaluations(method: Method) -> u64 {
+    match method {
+        Method::Dp5 | Method::Ros34pw2 => 0,
+        Method::Dop853 => 3,
     }
 }
 
@@ -405,8 +413,9 @@ pub(crate) fn step<const N: usize, S: System<N> + ?Sized>(
     }
 }
 
-/// Completes an accepted DOP853 step: the FSAL-like stage `k[12] = f(t_new, y_new)` and the three
-/// dense-output stages `k[13..16]`. Returns `false` if any of them is not finite. No-op for DOPRI5.
+/// Completes an accepted step: DOP853's FSAL-like stage `k[12] = f(t_new, y_new)` (its three
+/// dense-output stages are left to [`interpolant`]), ROS34PW2's `k[5] = f(t_new, y_new)`.
+/// Returns `false` if it is not finite. No-op for DOPRI5.
 #[inline]
 pub(crate) fn finish<const N: usize, S: System<N> + ?Sized>(
     method: Method,
@@ -415,7 +424,7 @@ pub(crate) fn finish<const N: usize, S: System<N> + ?Sized>(
     (k, mut q): StageArrays<'_, N>,
     y_new: &[f64; N],
 ) -> bool {
-    let Span { t, y, h, t_new } = span;
+    let Span { t_new, .. } = span;
     match method {
         Method::Dp5 => true,
         Method::Ros34pw2 => {
@@ -424,18 +433,7 @@ pub(crate) fn finish<const N: usize, S: System<N> + ?Sized>(
         }
         Method::Dop853 => {
             evaluate!(system, t_new, y_new, k, 12, q, 12);
-            stages!(
-                system,
-                t,
-                y,
-                h,
-                (k, q),
-                DOP853_A,
-                DOP853_C,
-                [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
-                [13, 14, 15]
-            );
-            k[12..16].iter().all(all_finite)
+            all_finite(&k[12])
         }
     }
 }
@@ -450,17 +448,72 @@ pub(crate) const fn fsal_index(method: Method) -> usize {
     }
 }
 
-/// Builds the continuous extension of a completed step (after [`attempt`] and [`finish`]), with
-/// the quadrature's integrals over the step and its integrands at the end when `q` holds them.
+/// The step `(t, y) → (t_new, y_new)` whose stages `k` are complete (after [`attempt`] and
+/// [`finish`]), with the quadrature's integrals over the step and its integrands at the end
+/// when `q` holds them; its interpolant is built when first needed ([`interpolant`]).
 #[inline]
-pub(crate) fn dense<const N: usize>(
+pub(crate) fn dense<'s, const N: usize, S: System<N>>(
+    system: &'s S,
     method: Method,
     span: Span<'_, N>,
     y_new: &[f64; N],
     k: &Stages<N>,
     q: Option<&QuadratureStages>,
-) -> DenseStep<N> {
+) -> DenseStep<'s, N> {
     let Span { t, y, h, t_new } = span;
+    let quadrature = q.map_or([[0.0; QUADRATURES]; 2], |q| {
+        let sum = match method {
+            Method::Dp5 => integral(h, &DP5_A[6], q),
+            Method::Dop853 => integral(h, &DOP853_B, q),
+            Method::Ros34pw2 => integral(h, &ROS34PW2_B, q),
+        };
+        [sum, q[fsal_index(method)]]
+    });
+    let mut stages = std::rc::Rc::new([[0.0; N]; 13]);
+    if let Some(s) = std::rc::Rc::get_mut(&mut stages) {
+        s.copy_from_slice(&k[..13]);
+    }
+    DenseStep {
+        system,
+        method,
+        t_start: t,
+        t_end: t_new,
+        h,
+        y_start: *y,
+        y_end: *y_new,
+        stages,
+        coefficients: std::cell::OnceCell::new(),
+        quadrature: quadrature[0],
+        quadrature_end: quadrature[1],
+    }
+}
+
+/// The continuous extension's coefficients `F₁..F₆` of a step from its stages `k_0..k_12`
+/// (DOP853: with its three dense-output stages, evaluated here).
+pub(crate) fn interpolant<const N: usize>(
+    method: Method,
+    system: &dyn System<N>,
+    span: Span<'_, N>,
+    y_new: &[f64; N],
+    stages: &[[f64; N]; 13],
+) -> [[f64; N]; 6] {
+    let Span { t, y, h, .. } = span;
+    let mut k: Stages<N> = [[0.0; N]; 16];
+    k[..13].copy_from_slice(stages);
+    if method == Method::Dop853 {
+        let mut q: Option<&mut QuadratureStages> = None;
+        stages!(
+            system,
+            t,
+            y,
+            h,
+            (k, q),
+            DOP853_A,
+            DOP853_C,
+            [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
+            [13, 14, 15]
+        );
+    }
     let mut c = [[0.0; N]; 6];
     match method {
         // Cubic Hermite on f(t, y) = k[0] and f(t_new, y_new) = k[5], in DOPRI5's nested form
@@ -518,25 +571,7 @@ pub(crate) fn dense<const N: usize>(
             }
         }
     }
-    let quadrature = q.map_or([[0.0; QUADRATURES]; 2], |q| {
-        let sum = match method {
-            Method::Dp5 => integral(h, &DP5_A[6], q),
-            Method::Dop853 => integral(h, &DOP853_B, q),
-            Method::Ros34pw2 => integral(h, &ROS34PW2_B, q),
-        };
-        [sum, q[fsal_index(method)]]
-    });
-    DenseStep {
-        method,
-        t_start: t,
-        t_end: t_new,
-        h,
-        y_start: *y,
-        y_end: *y_new,
-        coefficients: c,
-        quadrature: quadrature[0],
-        quadrature_end: quadrature[1],
-    }
+    c
 }
 
 /// Evaluates a continuous extension at `x = (t − t_start)/h`.

@@ -299,7 +299,10 @@ fn evaluation_count_identities() {
     // Kepler e = 0.9 makes the controller reject steps, so both terms of the identity matter.
     let y0 = kepler_periapsis(0.9);
     let t_end = 2.0 * std::f64::consts::PI;
-    for (method, per_attempt, per_accept) in [(Method::Dp5, 6, 0), (Method::Dop853, 11, 4)] {
+    // (method, per attempt, per accepted step, the dense-output stages of an interpolated step)
+    for (method, per_attempt, per_accept, per_interpolant) in
+        [(Method::Dp5, 6, 0, 0), (Method::Dop853, 11, 1, 3)]
+    {
         // With hinit: 1 (f(t0)) + 1 (hinit's Euler probe).
         let s = integrate(
             &kepler,
@@ -330,8 +333,9 @@ fn evaluation_count_identities() {
             s.evaluations,
             per_attempt * (s.accepted_steps + s.rejected_steps) + per_accept * s.accepted_steps + 1
         );
-        // A terminal event inside a step adds one snapping step (its stages and, for DOP853,
-        // its FSAL and dense-output stages).
+        // A terminal event inside a step adds the interpolant of the step it is located in
+        // (DOP853's dense-output stages) and one snapping step (its stages and, for DOP853, its
+        // FSAL-like stage).
         let g = |_t: f64, y: &[f64; 4]| y[1] + 0.3;
         let events = [Event {
             function: &g,
@@ -355,8 +359,32 @@ fn evaluation_count_identities() {
             per_attempt * (s.accepted_steps + s.rejected_steps)
                 + per_accept * s.accepted_steps
                 + 2
+                + per_interpolant
                 + per_attempt
                 + per_accept
+        );
+        // The observer reading every step's interior builds every interpolant itself: the
+        // integrator counts none of those stages.
+        let mut interpolated = 0;
+        let s = integrate(
+            &kepler,
+            0.0,
+            y0,
+            t_end,
+            &[],
+            &options(method, 1e-9),
+            &mut |step| {
+                let mid = step.eval(0.5 * (step.t_start() + step.t_end()));
+                assert!(mid.iter().all(|v| v.is_finite()));
+                interpolated += u64::from(step.is_interpolated());
+            },
+        )
+        .unwrap()
+        .stats;
+        assert_eq!(interpolated, s.accepted_steps);
+        assert_eq!(
+            s.evaluations,
+            per_attempt * (s.accepted_steps + s.rejected_steps) + per_accept * s.accepted_steps + 2
         );
     }
 }

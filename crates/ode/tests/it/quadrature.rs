@@ -37,13 +37,13 @@ fn oscillator_integrals(t: f64) -> Quadrature {
 }
 
 /// The sum of the steps' quadratures, and every step's end integrands against `q(t_end, y_end)`.
-fn integrate_quadrature<S: System<2>>(
-    system: &S,
+fn integrate_quadrature<'s, S: System<2>>(
+    system: &'s S,
     t_end: f64,
     events: &[Event<'_, 2>],
     options: &Options,
     q_of: impl Fn(f64, &[f64; 2]) -> Quadrature,
-) -> (ode::Solution<2>, Quadrature, Vec<DenseStep<2>>) {
+) -> (ode::Solution<2>, Quadrature, Vec<DenseStep<'s, 2>>) {
     let mut sum = [0.0; QUADRATURES];
     let mut steps = Vec::new();
     let sol = integrate(system, 0.0, [1.0, 0.0], t_end, events, options, &mut |s| {

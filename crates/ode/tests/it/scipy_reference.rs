@@ -18,7 +18,7 @@ fn vdp(_t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
     dy[1] = (1.0 - y[0] * y[0]) * y[1] - y[0];
 }
 
-fn one_step(method: Method) -> DenseStep<2> {
+fn one_step(method: Method) -> DenseStep<'static, 2> {
     let opts = Options {
         method,
         rtol: 0.5,
