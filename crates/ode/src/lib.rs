@@ -729,7 +729,13 @@ pub fn integrate<'s, const N: usize, S: System<N>>(
 
         // Accepted: PI controller proposal for the next step.
         stats.accepted_steps += 1;
-        let fac = (fac11 / facold.powf(ctl.beta) / ctl.safe).clamp(ctl.facc2, ctl.facc1);
+        // x^0 = 1 for every x: DOP853's and ROS34PW2's controller (β = 0) skips the power.
+        let stabilisation = if ctl.beta == 0.0 {
+            1.0
+        } else {
+            facold.powf(ctl.beta)
+        };
+        let fac = (fac11 / stabilisation / ctl.safe).clamp(ctl.facc2, ctl.facc1);
         facold = err.max(1e-4);
         let mut h_next = h / fac;
         if h_next.abs() > hmax {
