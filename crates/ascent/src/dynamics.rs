@@ -98,7 +98,7 @@ impl PoweredFlight<'_> {
     /// Thrust force (N, PCI), mass flow (kg/s) and the commanded steering at a state. The
     /// throttle is held within the engine's [minimum, maximum] (the maximum 1 unless the
     /// engine is rated above its 100 % thrust).
-    #[inline]
+    #[inline(always)]
     pub fn thrust(&self, t: f64, state: &State) -> (Vector3<f64>, f64, Steering) {
         let mut steering = self.guidance.steer(t, state, &self.ctx);
         let stage = self.ctx.stage();
