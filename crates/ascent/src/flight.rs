@@ -181,8 +181,9 @@ impl AeroPeaks {
 /// ```
 ///
 /// where |v_pad| = ωR cos(latitude) is the rotation gain (for a flight from a given state: its
-/// initial inertial speed). Each integral is taken by
-/// Gauss–Legendre quadrature on every step's dense output, coasts between stages included.
+/// initial inertial speed). Each integral is taken by the integrator with every step's own
+/// weights, as a quadrature component of the equations of motion (`dynamics::budget`), coasts
+/// between stages included.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DeltaVBudget {
     /// ∫ F/m dt, the ideal Δv the engines delivered (m/s).

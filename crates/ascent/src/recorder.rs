@@ -1,6 +1,7 @@
-//! What the flight records while it integrates: samples on the output grid, the Δv
-//! budget (the integrals each step carries: [`crate::dynamics::budget`]), the g-load maximum, and the located maxima of dynamic pressure and, when drag is
-//! on, of drag, Mach number and drag-to-thrust ratio.
+//! What the flight records while it integrates: samples on the output grid, the Δv budget (the
+//! integrals each step carries: [`crate::dynamics::budget`]), the g-load maximum, and the
+//! located maxima of dynamic pressure and, when drag is on, of drag, Mach number and
+//! drag-to-thrust ratio.
 //!
 //! The maxima are of the powered ascent: from lift-off to the last cutoff or burnout, coasts
 //! between stages included, which are the segments that count in the Δv budget
