@@ -19,6 +19,12 @@
 //! computed by a fresh Runge–Kutta step from the start of the step that contains the event to the
 //! event time, so that no step straddles the discontinuity the caller puts there.
 //!
+//! A system may also give quadrature integrands `q(t, y)` from each evaluation
+//! ([`System::rhs_quadrature`]); every step carries their integral by its own weights
+//! ([`DenseStep::quadrature`]), outside the state and the error control. A step's interpolant is
+//! built on first use, so that DOP853's three dense-output evaluations are spent only on steps
+//! whose interior is read.
+//!
 //! This crate knows nothing about rockets: it integrates `dy/dt = f(t, y)` for `y ∈ ℝᴺ`.
 //!
 //! ```
