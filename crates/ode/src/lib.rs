@@ -268,7 +268,9 @@ impl std::ops::AddAssign for Stats {
 /// The interpolant is built on the first [`DenseStep::eval`] inside the step, from the step's
 /// stages and, for DOP853, its three extra stages, evaluated then with the step's system
 /// (which is why the step borrows it): a step whose interior nobody reads costs no
-/// dense-output evaluation. The numbers are those of building it at once, bit for bit.
+/// dense-output evaluation. The numbers are those of building it at once, bit for bit. (The step
+/// was accepted on its own stages: should a dense-output stage not be finite, the interpolated
+/// states are not either.)
 #[derive(Clone)]
 pub struct DenseStep<'s, const N: usize> {
     system: &'s dyn System<N>,
