@@ -119,6 +119,35 @@ macro_rules! weighted {
     }};
 }
 
+/// `y + h · Σ_j a[j] k_j` and the two sums `Σ_j e[j] k_j`, `Σ_j f[j] k_j` in one pass over
+/// the columns (each stage vector read once): the same operations in the same order as
+/// [`combine!`] and two [`weighted!`], so bit for bit their results.
+macro_rules! combine_and_weighted {
+    ($y:expr, $h:expr, $a:expr, $e:expr, $f:expr, $k:expr, [$($j:literal),*]) => {{
+        let (mut acc, mut ae, mut af) = ([0.0; N], [0.0; N], [0.0; N]);
+        $(
+            let (aj, ej, fj): (f64, f64, f64) = ($a[$j], $e[$j], $f[$j]);
+            for i in 0..N {
+                let v = $k[$j][i];
+                if aj != 0.0 {
+                    acc[i] += aj * v;
+                }
+                if ej != 0.0 {
+                    ae[i] += ej * v;
+                }
+                if fj != 0.0 {
+                    af[i] += fj * v;
+                }
+            }
+        )*
+        let mut out = *$y;
+        for (o, s) in out.iter_mut().zip(acc) {
+            *o += $h * s;
+        }
+        (out, ae, af)
+    }};
+}
+
 /// The stages of ROS34PW2 (Hairer & Wanner, *Solving ODEs II*, §IV.7, eq. (7.4), in the
 /// autonomised form: the time derivative of `f` is left out of the W-matrix as the non-stiff
 /// rows of the Jacobian are, which a W-method allows):
@@ -338,9 +367,16 @@ pub(crate) fn attempt<const N: usize, S: System<N> + ?Sized>(
                 [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
                 [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
             );
-            *y_new = combine!(y, h, DOP853_B, k, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]);
-            let e5 = weighted!(DOP853_E5, k, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]);
-            let e3 = weighted!(DOP853_E3, k, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]);
+            let (sum, e5, e3) = combine_and_weighted!(
+                y,
+                h,
+                DOP853_B,
+                DOP853_E5,
+                DOP853_E3,
+                k,
+                [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
+            );
+            *y_new = sum;
             let (mut s5, mut s3) = (0.0, 0.0);
             for i in 0..N {
                 let sc = scale(y[i], y_new[i], rtol, atol);
@@ -674,6 +710,21 @@ mod tests {
         assert_eq!(
             weighted!(DP5_D, k, [0, 1, 2, 3, 4, 5, 6]),
             looped(&DP5_D, &k)
+        );
+        let (y_new, e5, e3) = combine_and_weighted!(
+            &y,
+            h,
+            DOP853_B,
+            DOP853_E5,
+            DOP853_E3,
+            k,
+            [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
+        );
+        let b = cols12(&DOP853_B);
+        let want: [f64; N] = core::array::from_fn(|i| y[i] + h * b[i]);
+        assert_eq!(
+            (y_new, e5, e3),
+            (want, cols12(&DOP853_E5), cols12(&DOP853_E3))
         );
         // And the sums are not trivially zero.
         assert!(looped(&DOP853_E5, &k).iter().all(|v| v.abs() > 0.0));
