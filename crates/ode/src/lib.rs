@@ -679,6 +679,7 @@ pub fn integrate<'s, const N: usize, S: System<N>>(
     let mut y = y0;
     let mut y_new = [0.0; N];
     let mut facold: f64 = 1e-4;
+    let mut spare: Option<std::rc::Rc<[[f64; N]; 13]>> = None;
     let mut reject = false;
     let mut nonfinite = false;
     let mut attempts = 0usize;
@@ -759,7 +760,15 @@ pub fn integrate<'s, const N: usize, S: System<N>>(
             h_next.abs()
         };
 
-        let step = rk::dense(system, method, span, &y_new, &k, qk.as_deref());
+        let step = rk::dense(
+            system,
+            method,
+            span,
+            &y_new,
+            &k,
+            qk.as_deref(),
+            spare.take(),
+        );
 
         // Events: sign changes over the step, located on the dense output.
         found.clear();
@@ -838,7 +847,10 @@ pub fn integrate<'s, const N: usize, S: System<N>>(
                     {
                         return Err(Error::NonFinite { t: f.t });
                     }
-                    (ys, rk::dense(system, method, snap, &ys, &k, qk.as_deref()))
+                    (
+                        ys,
+                        rk::dense(system, method, snap, &ys, &k, qk.as_deref(), None),
+                    )
                 };
                 observer(&snapped);
                 hits.push(EventHit {
@@ -859,6 +871,8 @@ pub fn integrate<'s, const N: usize, S: System<N>>(
         }
 
         observer(&step);
+        // The step's stage block, for the next step to reuse unless the observer kept a clone.
+        spare = Some(step.stages);
         t = t_new;
         y = y_new;
         k[0] = k[fsal];

@@ -486,7 +486,9 @@ pub(crate) const fn fsal_index(method: Method) -> usize {
 
 /// The step `(t, y) → (t_new, y_new)` whose stages `k` are complete (after [`attempt`] and
 /// [`finish`]), with the quadrature's integrals over the step and its integrands at the end
-/// when `q` holds them; its interpolant is built when first needed ([`interpolant`]).
+/// when `q` holds them; its interpolant is built when first needed ([`interpolant`]). The
+/// stages go into `spare` (an earlier step's block) when no clone shares it, else into a new
+/// block.
 #[inline]
 pub(crate) fn dense<'s, const N: usize, S: System<N>>(
     system: &'s S,
@@ -495,6 +497,7 @@ pub(crate) fn dense<'s, const N: usize, S: System<N>>(
     y_new: &[f64; N],
     k: &Stages<N>,
     q: Option<&QuadratureStages>,
+    spare: Option<std::rc::Rc<[[f64; N]; 13]>>,
 ) -> DenseStep<'s, N> {
     let Span { t, y, h, t_new } = span;
     let quadrature = q.map_or([[0.0; QUADRATURES]; 2], |q| {
@@ -505,10 +508,17 @@ pub(crate) fn dense<'s, const N: usize, S: System<N>>(
         };
         [sum, q[fsal_index(method)]]
     });
-    let mut stages = std::rc::Rc::new([[0.0; N]; 13]);
-    if let Some(s) = std::rc::Rc::get_mut(&mut stages) {
-        s.copy_from_slice(&k[..13]);
-    }
+    let fresh = || std::rc::Rc::new(core::array::from_fn(|j| k[j]));
+    let stages = match spare {
+        Some(mut block) => match std::rc::Rc::get_mut(&mut block) {
+            Some(unshared) => {
+                unshared.copy_from_slice(&k[..13]);
+                block
+            }
+            None => fresh(),
+        },
+        None => fresh(),
+    };
     DenseStep {
         system,
         method,

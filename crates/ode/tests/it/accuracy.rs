@@ -200,3 +200,50 @@ fn chained_calls_continue_with_the_proposed_step() {
         assert!(err < 1e-9, "{method:?}: {err:e}");
     }
 }
+
+#[test]
+fn interpolants_built_late_are_those_built_at_once() {
+    // A step's interpolant is built on first use from the step's own stages, even when the
+    // observer keeps the step and reads it only after the integration (the integrator reuses
+    // the stage block of a step nobody kept): the same numbers, bit for bit.
+    for method in [Method::Dp5, Method::Dop853, Method::Ros34pw2] {
+        let opts = options(method, 1e-8);
+        let mid = |s: &DenseStep<4>| 0.5 * (s.t_start() + s.t_end());
+        let mut at_once = Vec::new();
+        integrate(
+            &kepler,
+            0.0,
+            kepler_periapsis(0.5),
+            6.0,
+            &[],
+            &opts,
+            &mut |s| {
+                at_once.push(s.eval(mid(s)));
+            },
+        )
+        .unwrap();
+        let mut kept = Vec::new();
+        let mut count = 0;
+        integrate(
+            &kepler,
+            0.0,
+            kepler_periapsis(0.5),
+            6.0,
+            &[],
+            &opts,
+            &mut |s| {
+                // Every other step kept, so that the others' blocks are reused.
+                if count % 2 == 0 {
+                    kept.push(s.clone());
+                }
+                count += 1;
+            },
+        )
+        .unwrap();
+        assert!(kept.len() > 5, "{method:?}");
+        for (i, s) in kept.iter().enumerate() {
+            assert!(!s.is_interpolated());
+            assert_eq!(s.eval(mid(s)), at_once[2 * i], "{method:?}: step {}", 2 * i);
+        }
+    }
+}
