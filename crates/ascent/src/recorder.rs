@@ -1,6 +1,7 @@
-//! What the flight records while it integrates: samples on the output grid, the Δv
-//! quadrature, the g-load maximum, and the located maxima of dynamic pressure and, when drag is
-//! on, of drag, Mach number and drag-to-thrust ratio.
+//! What the flight records while it integrates: samples on the output grid, the Δv budget (the
+//! integrals each step carries: [`crate::dynamics::budget`]), the g-load maximum, and the
+//! located maxima of dynamic pressure and, when drag is on, of drag, Mach number and
+//! drag-to-thrust ratio.
 //!
 //! The maxima are of the powered ascent: from lift-off to the last cutoff or burnout, coasts
 //! between stages included, which are the segments that count in the Δv budget
@@ -10,51 +11,76 @@
 
 use nalgebra::Vector3;
 
-use crate::dynamics::EquationsOfMotion;
+use crate::dynamics::{EquationsOfMotion, budget};
 use crate::flight::{AeroPeaks, DeltaVBudget, EventKind, FlightEvent};
 use crate::guidance::{Phase, Steering};
-use crate::numeric::{GAUSS_LEGENDRE_5, golden_section_max};
+use crate::numeric::golden_section_max;
 use crate::state::{self, State};
 use crate::trajectory::{Observables, Sample};
 
 /// Resolution of the located maximum of dynamic pressure (s).
 const PEAK_TIME_TOLERANCE_S: f64 = 1e-7;
 
-/// The running maximum of a quantity over a recorder's span, with the steps around it so that
-/// the peak can be placed on the dense output.
-struct PeakTracker<const N: usize> {
+/// The running maximum of a quantity over a recorder's span; the steps around it, to place
+/// the peak on the dense output, are the integrator call's ([`PeakSteps`]): a step's interpolant
+/// is built on demand from the equations that flew it, which live for one call, and a peak is
+/// located at the end of the call that took its steps ([`SegmentRecorder::settle`]).
+struct PeakTracker {
     best_value: f64,
     best_time: f64,
-    left: Option<ode::DenseStep<N>>,
-    right: Option<ode::DenseStep<N>>,
     awaiting_right: bool,
-    /// A step around the best was taken since the peak was last located
-    /// ([`SegmentRecorder::settle`]): it has to be located again, under the law that flew it.
+    /// A step around the best was taken since the peak was last located: it has to be located
+    /// again, under the law that flew it.
     fresh: bool,
 }
 
-impl<const N: usize> PeakTracker<N> {
-    fn new(t: f64, value: f64) -> PeakTracker<N> {
+/// The steps around one peak, taken in the current integrator call.
+pub(crate) struct PeakSteps<'s, const N: usize> {
+    left: Option<ode::DenseStep<'s, N>>,
+    right: Option<ode::DenseStep<'s, N>>,
+}
+
+impl<const N: usize> Default for PeakSteps<'_, N> {
+    fn default() -> Self {
+        PeakSteps {
+            left: None,
+            right: None,
+        }
+    }
+}
+
+/// The steps around the dynamic-pressure peak and the three air-load peaks, of one call.
+#[derive(Default)]
+pub(crate) struct CallSteps<'s, const N: usize> {
+    q: PeakSteps<'s, N>,
+    air: [PeakSteps<'s, N>; 3],
+}
+
+impl PeakTracker {
+    fn new(t: f64, value: f64) -> PeakTracker {
         PeakTracker {
             best_value: value,
             best_time: t,
-            left: None,
-            right: None,
             awaiting_right: true,
             fresh: false,
         }
     }
 
-    fn observe(&mut self, step: &ode::DenseStep<N>, value_at_end: f64) {
+    fn observe<'s, const N: usize>(
+        &mut self,
+        steps: &mut PeakSteps<'s, N>,
+        step: &ode::DenseStep<'s, N>,
+        value_at_end: f64,
+    ) {
         if value_at_end > self.best_value {
             self.best_value = value_at_end;
             self.best_time = step.t_end();
-            self.left = Some(step.clone());
-            self.right = None;
+            steps.left = Some(step.clone());
+            steps.right = None;
             self.awaiting_right = true;
             self.fresh = true;
         } else if self.awaiting_right {
-            self.right = Some(step.clone());
+            steps.right = Some(step.clone());
             self.awaiting_right = false;
             self.fresh = true;
         }
@@ -62,8 +88,13 @@ impl<const N: usize> PeakTracker<N> {
 
     /// The located maximum (time, state) on the steps around the best step end; `None` when
     /// the segment took no step.
-    fn locate(&self, value: impl Fn(f64, &State) -> f64) -> Option<(f64, [f64; N])> {
-        let steps: Vec<&ode::DenseStep<N>> = self.left.iter().chain(self.right.iter()).collect();
+    fn locate<const N: usize>(
+        &self,
+        around: &PeakSteps<N>,
+        value: impl Fn(f64, &State) -> f64,
+    ) -> Option<(f64, [f64; N])> {
+        let steps: Vec<&ode::DenseStep<N>> =
+            around.left.iter().chain(around.right.iter()).collect();
         let (first, last) = (steps.first()?, steps.last()?);
         let eval = |t: f64| {
             let step = steps.iter().find(|s| t <= s.t_end()).unwrap_or(last);
@@ -75,7 +106,7 @@ impl<const N: usize> PeakTracker<N> {
         // below would end beside that end, lower, and keep it: no search.
         let end = self.best_time;
         let before_end = (end - PEAK_TIME_TOLERANCE_S).max(first.t_start());
-        if self.right.is_none() && f(before_end) < f(end) {
+        if around.right.is_none() && f(before_end) < f(end) {
             return Some((end, eval(end)));
         }
         let (t, v) = golden_section_max(f, first.t_start(), last.t_end(), PEAK_TIME_TOLERANCE_S);
@@ -105,9 +136,9 @@ pub(crate) struct SegmentRecorder<'a, const N: usize> {
     in_budget: bool,
     budget: DeltaVBudget,
     max_g: (f64, f64),
-    peak: PeakTracker<N>,
+    peak: PeakTracker,
     /// Drag, Mach and drag-to-thrust maxima, when drag is on.
-    air_peaks: Option<[PeakTracker<N>; 3]>,
+    air_peaks: Option<[PeakTracker; 3]>,
     /// The located maxima of dynamic pressure and of the air loads so far, each under the law
     /// that flew it ([`SegmentRecorder::settle`]).
     max_q: Option<LocatedQ<N>>,
@@ -226,7 +257,9 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
             rec.air_peaks =
                 Some(AIR_PEAKS.map(|k| PeakTracker::new(t0, rec.air_peak(eom, k, t0, &state))));
         }
-        rec.track_g(eom, t0, y0);
+        if let Some((force, _, _)) = eom.thrust_at(t0, y0) {
+            rec.track_g(t0, force.norm() / state::mass_kg(y0));
+        }
         rec
     }
 
@@ -261,38 +294,32 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
         }
     }
 
-    fn track_g(&mut self, eom: &EquationsOfMotion, t: f64, y: &[f64; N]) {
-        let state = State::from_vector(y);
-        if let Some((force, _, _)) = eom.thrust_at(t, y) {
-            let g = force.norm() / state.m / self.obs.standard_gravity_m_s2;
-            if g > self.max_g.0 {
-                self.max_g = (g, t);
-            }
+    /// Keeps the largest g-load of a thrust acceleration `accel_m_s2` at `t`.
+    fn track_g(&mut self, t: f64, accel_m_s2: f64) {
+        let g = accel_m_s2 / self.obs.standard_gravity_m_s2;
+        if g > self.max_g.0 {
+            self.max_g = (g, t);
         }
     }
 
-    /// Adds the budget integrands at one quadrature node of weight `dt` (see [`DeltaVBudget`]).
-    fn add_budget(&mut self, eom: &EquationsOfMotion, t: f64, y: &[f64; N], dt: f64) {
-        let state = &State::from_vector(y);
-        let speed = state.v.norm();
-        if speed == 0.0 {
-            return;
-        }
-        let v_hat = state.v / speed;
+    /// Adds a step's integrals of the budget's integrands ([`budget`], see [`DeltaVBudget`]),
+    /// which the integrator took with the step's own weights.
+    fn add_budget(&mut self, integrals: &ode::Quadrature) {
         let b = &mut self.budget;
-        b.gravity_loss_m_s -= dt * eom.body.gravity(&state.r).dot(&v_hat);
-        if let Some((force, _, _)) = eom.thrust_at(t, y) {
-            let accel = force.norm() / state.m;
-            b.ideal_m_s += dt * accel;
-            b.steering_loss_m_s += dt * (accel - force.dot(&v_hat) / state.m);
-        }
-        if eom.drag.is_some() {
-            b.drag_loss_m_s -= dt * eom.aero_force_at(t, y).dot(&v_hat) / state.m;
-        }
+        b.ideal_m_s += integrals[budget::THRUST_ACCELERATION];
+        b.gravity_loss_m_s -= integrals[budget::GRAVITY_ALONG_VELOCITY];
+        b.steering_loss_m_s += integrals[budget::STEERING];
+        b.drag_loss_m_s -= integrals[budget::DRAG_ALONG_VELOCITY];
     }
 
-    /// Takes one accepted step of the segment, flown under `eom`.
-    pub(crate) fn on_step(&mut self, eom: &EquationsOfMotion, step: &ode::DenseStep<N>) {
+    /// Takes one accepted step of the segment, flown under `eom`; the steps around each
+    /// peak are kept in `steps`, the call's.
+    pub(crate) fn on_step<'s>(
+        &mut self,
+        eom: &EquationsOfMotion,
+        step: &ode::DenseStep<'s, N>,
+        steps: &mut CallSteps<'s, N>,
+    ) {
         let (t0, t1) = (step.t_start(), step.t_end());
         if let Some(dt) = self.record_step_s {
             let mut k = (t0 / dt).ceil();
@@ -306,22 +333,21 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
             }
         }
         if self.in_budget {
-            let h = t1 - t0;
-            for (x, w) in GAUSS_LEGENDRE_5 {
-                let t = t0 + x * h;
-                self.add_budget(eom, t, &step.eval(t), w * h);
-            }
+            self.add_budget(step.quadrature());
+        }
+        // The g-load at the step's end from the integrator's evaluation there.
+        if eom.powered.is_some() {
+            self.track_g(t1, step.quadrature_end()[budget::THRUST_ACCELERATION]);
         }
         let y1 = step.y_end();
-        self.track_g(eom, t1, &y1);
         let end = State::from_vector(&y1);
         let q = self.obs.dynamic_pressure_pa(&end);
-        self.peak.observe(step, q);
+        self.peak.observe(&mut steps.q, step, q);
         if self.air_peaks.is_some() {
             let values = AIR_PEAKS.map(|k| self.air_peak(eom, k, t1, &end));
             if let Some(peaks) = &mut self.air_peaks {
-                for (peak, value) in peaks.iter_mut().zip(values) {
-                    peak.observe(step, value);
+                for ((peak, around), value) in peaks.iter_mut().zip(&mut steps.air).zip(values) {
+                    peak.observe(around, step, value);
                 }
             }
         }
@@ -331,10 +357,12 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
     /// equations (and so the law) that flew those steps, and keeps each if it is the span's
     /// largest yet. Called at the end of every integrator call of the span, before the law
     /// moves on: a peak is located once, not once per guidance cycle.
-    pub(crate) fn settle(&mut self, eom: &EquationsOfMotion) {
+    pub(crate) fn settle(&mut self, eom: &EquationsOfMotion, steps: &CallSteps<N>) {
         if std::mem::take(&mut self.peak.fresh)
             && self.peak.best_value > 0.0
-            && let Some((t, y)) = self.peak.locate(|_, s| self.obs.dynamic_pressure_pa(s))
+            && let Some((t, y)) = self
+                .peak
+                .locate(&steps.q, |_, s| self.obs.dynamic_pressure_pa(s))
         {
             // The sample's own dynamic pressure, which the flight compares.
             let pressure_pa = self.obs.dynamic_pressure_pa(&State::from_vector(&y));
@@ -356,10 +384,12 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
             return;
         };
         let mut located: [Option<Sample>; 3] = Default::default();
-        for ((slot, peak), kind) in located.iter_mut().zip(peaks).zip(AIR_PEAKS) {
+        for (((slot, peak), around), kind) in
+            located.iter_mut().zip(peaks).zip(&steps.air).zip(AIR_PEAKS)
+        {
             if peak.fresh && peak.best_value > 0.0 {
                 *slot = peak
-                    .locate(|t, s| self.air_peak(eom, kind, t, s))
+                    .locate(around, |t, s| self.air_peak(eom, kind, t, s))
                     .map(|(t, y)| self.sample(eom, t, &y));
             }
         }
@@ -389,7 +419,9 @@ impl<'a, const N: usize> SegmentRecorder<'a, N> {
             self.samples.push(row);
             self.last_row_s = t;
         }
-        self.track_g(eom, t, y);
+        if let Some((force, _, _)) = eom.thrust_at(t, y) {
+            self.track_g(t, force.norm() / state::mass_kg(y));
+        }
         let state = State::from_vector(y);
         if self.peak.awaiting_right {
             self.peak = PeakTracker::new(t, self.obs.dynamic_pressure_pa(&state));

@@ -19,6 +19,12 @@
 //! computed by a fresh Runge–Kutta step from the start of the step that contains the event to the
 //! event time, so that no step straddles the discontinuity the caller puts there.
 //!
+//! A system may also give quadrature integrands `q(t, y)` from each evaluation
+//! ([`System::rhs_quadrature`]); every step carries their integral by its own weights
+//! ([`DenseStep::quadrature`]), outside the state and the error control. A step's interpolant is
+//! built on first use, so that DOP853's three dense-output evaluations are spent only on steps
+//! whose interior is read.
+//!
 //! This crate knows nothing about rockets: it integrates `dy/dt = f(t, y)` for `y ∈ ℝᴺ`.
 //!
 //! ```
@@ -45,12 +51,43 @@ mod events;
 mod rk;
 mod tableau;
 
-use rk::{Span, Stages, all_finite, attempt_evaluations, finish_evaluations, fsal_index};
+use rk::{
+    QuadratureStages, Span, Stages, all_finite, attempt_evaluations, finish_evaluations,
+    fsal_index, interpolant_evaluations,
+};
 
-/// The right-hand side `f(t, y)` of `dy/dt = f(t, y)`.
+/// The most quadrature integrands a [`System`] may give.
+pub const QUADRATURES: usize = 4;
+
+/// Quadrature integrands `q(t, y)`, or their integrals over a step ([`DenseStep::quadrature`]).
+pub type Quadrature = [f64; QUADRATURES];
+
+/// The right-hand side `f(t, y)` of `dy/dt = f(t, y)`, and optionally quadrature integrands.
+///
+/// A quadrature integrand `q(t, y)` is integrated along the solution as the extra components
+/// `dQ/dt = q(t, y)` would be, with the step's own Runge–Kutta weights, `Q = h Σ b_j q(stage j)`
+/// (the order of the method), but outside the state: it is neither fed back nor part of the
+/// error control, so the steps and the state are those of the system without it, bit for bit.
+/// A system gives integrands of values its right-hand side computes anyway (for a rocket, its
+/// Δv budget's F/m and g·v̂), so that they cost no extra evaluation.
 pub trait System<const N: usize> {
     /// Writes `f(t, y)` into `dydt`.
     fn rhs(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]);
+
+    /// Whether the system gives quadrature integrands ([`System::rhs_quadrature`]); when it
+    /// does, [`integrate`] evaluates every stage with them. The default is `false`.
+    #[inline]
+    fn has_quadrature(&self) -> bool {
+        false
+    }
+
+    /// Writes `f(t, y)` into `dydt` (the same numbers as [`System::rhs`]) and the quadrature
+    /// integrands at `(t, y)` into `q` (unused entries left as they are). The default computes
+    /// `rhs` alone.
+    #[inline]
+    fn rhs_quadrature(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N], _q: &mut Quadrature) {
+        self.rhs(t, y, dydt);
+    }
 
     /// Writes rows of an approximation of the Jacobian ∂f/∂y at `(t, y)` (where `f = f(t, y)`
     /// is given) into `rows`: those of the components the system knows to be stiff, every other
@@ -196,13 +233,16 @@ impl Options {
 /// Work counters.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stats {
-    /// Right-hand-side evaluations (including dense-output stages and event snapping).
+    /// Right-hand-side evaluations [`integrate`] made (including event location's dense-output
+    /// stages and event snapping).
     ///
-    /// For a run without a terminal event and with finite derivatives throughout:
-    /// DOPRI5 makes `6·(accepted + rejected) + 1` evaluations and DOP853
-    /// `11·(accepted + rejected) + 4·accepted + 1`, plus 1 when the initial step is chosen by
-    /// `hinit`; a terminal event adds 6 (DOPRI5) or 15 (DOP853) for the snapping step, unless the
-    /// event falls exactly on the end of the step.
+    /// For a run without events and with finite derivatives throughout: DOPRI5 makes
+    /// `6·(accepted + rejected) + 1` evaluations and DOP853 `11·(accepted + rejected) +
+    /// accepted + 1`, plus 1 when the initial step is chosen by `hinit`. A DOP853 step in which an
+    /// event is located adds its interpolant's 3 dense-output stages; a terminal event adds 6
+    /// (DOPRI5) or 12 (DOP853) for the snapping step, unless the event falls exactly on the end of
+    /// the step (which needs neither). The dense-output stages of a step whose interior only the
+    /// observer reads ([`DenseStep::eval`]) are evaluated then, and not counted here.
     pub evaluations: u64,
     pub accepted_steps: u64,
     pub rejected_steps: u64,
@@ -221,8 +261,19 @@ impl std::ops::AddAssign for Stats {
 ///
 /// The interpolant is DOPRI5's `contd5` (order 4) or DOP853's `contd8` (order 7) of Hairer's
 /// codes, in the nested form `y₀ + θ(Δ + (1−θ)(F₁ + θ(F₂ + …)))` with `θ = (t − t_start)/h`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct DenseStep<const N: usize> {
+///
+/// When the system gives quadrature integrands ([`System::has_quadrature`]) the step also
+/// carries their integrals over it and their values at its end (zero otherwise).
+///
+/// The interpolant is built on the first [`DenseStep::eval`] inside the step, from the step's
+/// stages and, for DOP853, its three extra stages, evaluated then with the step's system
+/// (which is why the step borrows it): a step whose interior nobody reads costs no
+/// dense-output evaluation. The numbers are those of building it at once, bit for bit. (The step
+/// was accepted on its own stages: should a dense-output stage not be finite, the interpolated
+/// states are not either.)
+#[derive(Clone)]
+pub struct DenseStep<'s, const N: usize> {
+    system: &'s dyn System<N>,
     method: Method,
     t_start: f64,
     t_end: f64,
@@ -230,30 +281,49 @@ pub struct DenseStep<const N: usize> {
     h: f64,
     y_start: [f64; N],
     y_end: [f64; N],
-    /// `F₁..F₆` (DOPRI5 uses `F₁..F₃`); `F₀ = y_end − y_start`.
-    coefficients: [[f64; N]; 6],
+    /// The stages `k_0..k_12` the interpolant is built from (DOPRI5: `k_0..k_6`; ROS34PW2:
+    /// `f(t_start, y_start)` and `f(t_end, y_end)` in `k_0` and `k_5`), on the heap and shared by
+    /// the step's clones, so that a step moves and clones at the size of its interpolant.
+    stages: std::rc::Rc<[[f64; N]; 13]>,
+    /// `F₁..F₆` (DOPRI5 uses `F₁..F₃`; `F₀ = y_end − y_start`), once built.
+    coefficients: std::cell::OnceCell<[[f64; N]; 6]>,
+    /// `∫ q dt` over the step, `h Σ b_j q_j` with the step's weights.
+    quadrature: Quadrature,
+    /// `q(t_end, y_end)`.
+    quadrature_end: Quadrature,
 }
 
-impl<const N: usize> DenseStep<N> {
+impl<const N: usize> std::fmt::Debug for DenseStep<'_, N> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DenseStep")
+            .field("method", &self.method)
+            .field("t_start", &self.t_start)
+            .field("t_end", &self.t_end)
+            .field("y_start", &self.y_start)
+            .field("y_end", &self.y_end)
+            .field("interpolated", &self.is_interpolated())
+            .finish_non_exhaustive()
+    }
+}
+
+impl<const N: usize> DenseStep<'_, N> {
+    /// Whether the interpolant has been built (by an [`DenseStep::eval`] inside the step).
     #[inline]
-    pub(crate) fn new(
-        method: Method,
-        t_start: f64,
-        t_end: f64,
-        h: f64,
-        y_start: [f64; N],
-        y_end: [f64; N],
-        coefficients: [[f64; N]; 6],
-    ) -> Self {
-        DenseStep {
-            method,
-            t_start,
-            t_end,
-            h,
-            y_start,
-            y_end,
-            coefficients,
-        }
+    pub fn is_interpolated(&self) -> bool {
+        self.coefficients.get().is_some()
+    }
+    /// The interpolant's coefficients, built on first use (DOP853: 3 evaluations).
+    #[inline]
+    fn coefficients(&self) -> &[[f64; N]; 6] {
+        self.coefficients.get_or_init(|| {
+            let span = rk::Span {
+                t: self.t_start,
+                y: &self.y_start,
+                h: self.h,
+                t_new: self.t_end,
+            };
+            rk::interpolant(self.method, self.system, span, &self.y_end, &self.stages)
+        })
     }
     #[inline]
     pub fn t_start(&self) -> f64 {
@@ -273,7 +343,8 @@ impl<const N: usize> DenseStep<N> {
     pub fn method(&self) -> Method {
         self.method
     }
-    /// The interpolated state at `t` (meant for `t` within the step; exact at both ends).
+    /// The interpolated state at `t` (meant for `t` within the step; exact at both ends, which
+    /// need no interpolant).
     #[inline]
     pub fn eval(&self, t: f64) -> [f64; N] {
         if t == self.t_start {
@@ -288,7 +359,7 @@ impl<const N: usize> DenseStep<N> {
             x,
             &self.y_start,
             &self.y_end,
-            &self.coefficients,
+            self.coefficients(),
         )
     }
     #[inline]
@@ -298,6 +369,19 @@ impl<const N: usize> DenseStep<N> {
     #[inline]
     pub fn y_end(&self) -> [f64; N] {
         self.y_end
+    }
+    /// The integrals `∫ q dt` of the system's quadrature integrands over the step (signed like
+    /// `h`), by the step's own weights: DOP853's 8th-order `b`, DOPRI5's 5th-order, ROS34PW2's
+    /// 3rd-order. Zero when the system gives none.
+    #[inline]
+    pub fn quadrature(&self) -> &Quadrature {
+        &self.quadrature
+    }
+    /// The quadrature integrands at the end of the step, `q(t_end, y_end)`, from the
+    /// evaluation there that the method makes anyway. Zero when the system gives none.
+    #[inline]
+    pub fn quadrature_end(&self) -> &Quadrature {
+        &self.quadrature_end
     }
 }
 
@@ -517,14 +601,14 @@ struct Found {
 /// shrunk by the controller's largest factor; [`Error::NonFinite`] is returned only when that
 /// drives the step below the smallest allowed step (`1e-14 · max(|t|, min(1, |t_end − t0|))`),
 /// which otherwise gives [`Error::StepSizeTooSmall`].
-pub fn integrate<const N: usize, S: System<N> + ?Sized>(
-    system: &S,
+pub fn integrate<'s, const N: usize, S: System<N>>(
+    system: &'s S,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
     events: &[Event<'_, N>],
     options: &Options,
-    observer: &mut dyn FnMut(&DenseStep<N>),
+    observer: &mut dyn FnMut(&DenseStep<'s, N>),
 ) -> Result<Solution<N>, Error> {
     options.validate()?;
     if !t0.is_finite() {
@@ -556,7 +640,13 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
     let fsal = fsal_index(method);
 
     let mut k: Stages<N> = [[0.0; N]; 16];
-    system.rhs(t0, &y0, &mut k[0]);
+    // The quadrature integrands at each stage, when the system gives them.
+    let mut quadrature_stages: QuadratureStages = [[0.0; QUADRATURES]; 16];
+    let mut qk = system.has_quadrature().then_some(&mut quadrature_stages);
+    match qk.as_mut() {
+        Some(q) => system.rhs_quadrature(t0, &y0, &mut k[0], &mut q[0]),
+        None => system.rhs(t0, &y0, &mut k[0]),
+    }
     stats.evaluations += 1;
     if !all_finite(&k[0]) {
         return Err(Error::NonFinite { t: t0 });
@@ -589,6 +679,7 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
     let mut y = y0;
     let mut y_new = [0.0; N];
     let mut facold: f64 = 1e-4;
+    let mut spare: Option<std::rc::Rc<[[f64; N]; 13]>> = None;
     let mut reject = false;
     let mut nonfinite = false;
     let mut attempts = 0usize;
@@ -620,10 +711,17 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
         attempts += 1;
         stats.evaluations += attempt_evaluations(method);
         let span = Span { t, y: &y, h, t_new };
-        let mut err = rk::attempt(method, system, span, &mut k, &mut y_new, (rtol, atol));
+        let mut err = rk::attempt(
+            method,
+            system,
+            span,
+            (&mut k, qk.as_deref_mut()),
+            &mut y_new,
+            (rtol, atol),
+        );
         if err <= 1.0 {
             stats.evaluations += finish_evaluations(method);
-            if !rk::finish(method, system, span, &mut k, &y_new) {
+            if !rk::finish(method, system, span, (&mut k, qk.as_deref_mut()), &y_new) {
                 err = f64::INFINITY;
             }
         }
@@ -640,7 +738,13 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
 
         // Accepted: PI controller proposal for the next step.
         stats.accepted_steps += 1;
-        let fac = (fac11 / facold.powf(ctl.beta) / ctl.safe).clamp(ctl.facc2, ctl.facc1);
+        // x^0 = 1 for every x: DOP853's and ROS34PW2's controller (β = 0) skips the power.
+        let stabilisation = if ctl.beta == 0.0 {
+            1.0
+        } else {
+            facold.powf(ctl.beta)
+        };
+        let fac = (fac11 / stabilisation / ctl.safe).clamp(ctl.facc2, ctl.facc1);
         facold = err.max(1e-4);
         let mut h_next = h / fac;
         if h_next.abs() > hmax {
@@ -656,7 +760,15 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
             h_next.abs()
         };
 
-        let step = rk::dense(method, span, &y_new, &k);
+        let step = rk::dense(
+            system,
+            method,
+            span,
+            &y_new,
+            &k,
+            qk.as_deref(),
+            spare.take(),
+        );
 
         // Events: sign changes over the step, located on the dense output.
         found.clear();
@@ -672,6 +784,9 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
                 Direction::Either => rising || falling,
             };
             if fires {
+                if g1 != 0.0 && !step.is_interpolated() {
+                    stats.evaluations += interpolant_evaluations(method);
+                }
                 let te = if g1 == 0.0 {
                     t_new
                 } else {
@@ -719,11 +834,23 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
                         h: hs,
                         t_new: f.t,
                     };
-                    let e = rk::attempt(method, system, snap, &mut k, &mut ys, (rtol, atol));
-                    if !(e.is_finite() && rk::finish(method, system, snap, &mut k, &ys)) {
+                    let e = rk::attempt(
+                        method,
+                        system,
+                        snap,
+                        (&mut k, qk.as_deref_mut()),
+                        &mut ys,
+                        (rtol, atol),
+                    );
+                    if !(e.is_finite()
+                        && rk::finish(method, system, snap, (&mut k, qk.as_deref_mut()), &ys))
+                    {
                         return Err(Error::NonFinite { t: f.t });
                     }
-                    (ys, rk::dense(method, snap, &ys, &k))
+                    (
+                        ys,
+                        rk::dense(system, method, snap, &ys, &k, qk.as_deref(), None),
+                    )
                 };
                 observer(&snapped);
                 hits.push(EventHit {
@@ -744,9 +871,14 @@ pub fn integrate<const N: usize, S: System<N> + ?Sized>(
         }
 
         observer(&step);
+        // The step's stage block, for the next step to reuse unless the observer kept a clone.
+        spare = Some(step.stages);
         t = t_new;
         y = y_new;
         k[0] = k[fsal];
+        if let Some(q) = qk.as_mut() {
+            q[0] = q[fsal];
+        }
         std::mem::swap(&mut g_prev, &mut g_new);
         if last {
             return Ok(Solution {
@@ -793,7 +925,7 @@ pub fn integrate_fixed<const N: usize, S: System<N> + ?Sized>(
             k[0] = k[fsal_index(method)];
         }
         let span = Span { t, y: &y, h, t_new };
-        rk::step(method, system, span, &mut k, &mut y_new);
+        rk::step(method, system, span, (&mut k, None), &mut y_new);
         y = y_new;
     }
     y

@@ -3,11 +3,45 @@
 //! All work arrays live on the stack; nothing here allocates.
 
 use crate::tableau::*;
-use crate::{DenseStep, Method, System};
+use crate::{DenseStep, Method, QUADRATURES, Quadrature, System};
 
 /// Stage derivatives `k_j`. DOPRI5 uses 0..7 (6 = FSAL stage `f(t + h, y_new)`); DOP853 uses
 /// 0..12 for the step, 12 for `f(t + h, y_new)` and 13..16 for the dense output.
 pub(crate) type Stages<const N: usize> = [[f64; N]; 16];
+
+/// The quadrature integrands at the stages, indexed as [`Stages`] (ROS34PW2: stage `s` at
+/// index `s`, 0..4, and `f(t + h, y_new)`'s at 5).
+pub(crate) type QuadratureStages = [Quadrature; 16];
+
+/// The stage arrays of a step: the derivatives, and the quadrature integrands when the system
+/// gives them.
+pub(crate) type StageArrays<'a, const N: usize> =
+    (&'a mut Stages<N>, Option<&'a mut QuadratureStages>);
+
+/// One evaluation into `$k[$ks]`, and the quadrature integrands into `$q[$qs]` when `$q`
+/// (an `Option<&mut QuadratureStages>`) holds them.
+macro_rules! evaluate {
+    ($system:expr, $t:expr, $y:expr, $k:expr, $ks:expr, $q:expr, $qs:expr) => {
+        match $q.as_deref_mut() {
+            Some(q) => $system.rhs_quadrature($t, $y, &mut $k[$ks], &mut q[$qs]),
+            None => $system.rhs($t, $y, &mut $k[$ks]),
+        }
+    };
+}
+
+/// `h Σ_j b[j] q_j`: the step's integral of the quadrature integrands by its weights `b`.
+#[inline(always)]
+fn integral(h: f64, b: &[f64], q: &QuadratureStages) -> Quadrature {
+    let mut acc = [0.0; QUADRATURES];
+    for (&bj, qj) in b.iter().zip(q) {
+        if bj != 0.0 {
+            for (a, &v) in acc.iter_mut().zip(qj) {
+                *a += bj * v;
+            }
+        }
+    }
+    acc.map(|a| h * a)
+}
 
 /// Number of right-hand-side evaluations of one attempted step (stage 0 is given).
 pub(crate) const fn attempt_evaluations(method: Method) -> u64 {
@@ -18,12 +52,20 @@ pub(crate) const fn attempt_evaluations(method: Method) -> u64 {
     }
 }
 
-/// Evaluations to complete an accepted step (FSAL stage and dense-output stages).
+/// Evaluations to complete an accepted step (the stage at its end, when not FSAL).
 pub(crate) const fn finish_evaluations(method: Method) -> u64 {
     match method {
         Method::Dp5 => 0,
-        Method::Dop853 => 4,
+        Method::Dop853 => 1,
         Method::Ros34pw2 => 1,
+    }
+}
+
+/// Evaluations to build a step's interpolant (DOP853's three dense-output stages).
+pub(crate) const fn interpolant_evaluations(method: Method) -> u64 {
+    match method {
+        Method::Dp5 | Method::Ros34pw2 => 0,
+        Method::Dop853 => 3,
     }
 }
 
@@ -31,10 +73,10 @@ pub(crate) const fn finish_evaluations(method: Method) -> u64 {
 /// constants (zero terms dropped at compile time); the same operations, in the same order, as
 /// the loop `for s in first..last { k[s] = f(t + c[s] h, combine(y, h, a[s][..s], k)) }`.
 macro_rules! stages {
-    ($system:expr, $t:expr, $y:expr, $h:expr, $k:expr, $a:ident, $c:ident, $cols:tt, [$($s:literal),*]) => {
+    ($system:expr, $t:expr, $y:expr, $h:expr, ($k:expr, $q:expr), $a:ident, $c:ident, $cols:tt, [$($s:literal),*]) => {
         $(
             let ys = combine!($y, $h, $a[$s], $k, $cols);
-            $system.rhs($t + $c[$s] * $h, &ys, &mut $k[$s]);
+            evaluate!($system, $t + $c[$s] * $h, &ys, $k, $s, $q, $s);
         )*
     };
 }
@@ -77,6 +119,35 @@ macro_rules! weighted {
     }};
 }
 
+/// `y + h · Σ_j a[j] k_j` and the two sums `Σ_j e[j] k_j`, `Σ_j f[j] k_j` in one pass over
+/// the columns (each stage vector read once): the same operations in the same order as
+/// [`combine!`] and two [`weighted!`], so bit for bit their results.
+macro_rules! combine_and_weighted {
+    ($y:expr, $h:expr, $a:expr, $e:expr, $f:expr, $k:expr, [$($j:literal),*]) => {{
+        let (mut acc, mut ae, mut af) = ([0.0; N], [0.0; N], [0.0; N]);
+        $(
+            let (aj, ej, fj): (f64, f64, f64) = ($a[$j], $e[$j], $f[$j]);
+            for i in 0..N {
+                let v = $k[$j][i];
+                if aj != 0.0 {
+                    acc[i] += aj * v;
+                }
+                if ej != 0.0 {
+                    ae[i] += ej * v;
+                }
+                if fj != 0.0 {
+                    af[i] += fj * v;
+                }
+            }
+        )*
+        let mut out = *$y;
+        for (o, s) in out.iter_mut().zip(acc) {
+            *o += $h * s;
+        }
+        (out, ae, af)
+    }};
+}
+
 /// The stages of ROS34PW2 (Hairer & Wanner, *Solving ODEs II*, §IV.7, eq. (7.4), in the
 /// autonomised form: the time derivative of `f` is left out of the W-matrix as the non-stiff
 /// rows of the Jacobian are, which a W-method allows):
@@ -89,7 +160,8 @@ macro_rules! weighted {
 /// with `J` the system's stiff rows at `(t, y)`, 0 elsewhere: `(I − hγ J) x = b` is `x_i = b_i`
 /// off the stiff rows, and on them the small system `(I − hγ J_SS) x_S = b_S + hγ J_SS̄ b_S̄`
 /// (solved by its inverse, once a step). On entry `k[0] = f(t, y)`; on exit `k[1..=4]` hold
-/// `K_1..K_4`, and `k[5]` is scratch.
+/// `K_1..K_4`, and `k[5]` is scratch. The quadrature integrands of stage `s` go to `q[s]`
+/// (quadrature components have no stiff rows, so their `K_s` is `h q_s`).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // the stiff rows index several arrays at once
 fn rosenbrock_stages<const N: usize, S: System<N> + ?Sized>(
@@ -97,7 +169,7 @@ fn rosenbrock_stages<const N: usize, S: System<N> + ?Sized>(
     t: f64,
     y: &[f64; N],
     h: f64,
-    k: &mut Stages<N>,
+    (k, mut q): StageArrays<'_, N>,
     y_new: &mut [f64; N],
 ) {
     let mut rows = crate::StiffRows::none();
@@ -160,7 +232,7 @@ fn rosenbrock_stages<const N: usize, S: System<N> + ?Sized>(
                 g[i] += ga * k[1 + j][i];
             }
         }
-        system.rhs(t + ROS34PW2_C[s] * h, &ys, &mut k[5]);
+        evaluate!(system, t + ROS34PW2_C[s] * h, &ys, k, 5, q, s);
         let jg = jv(&g);
         let mut b = [0.0; N];
         for i in 0..N {
@@ -242,14 +314,14 @@ pub(crate) fn attempt<const N: usize, S: System<N> + ?Sized>(
     method: Method,
     system: &S,
     span: Span<'_, N>,
-    k: &mut Stages<N>,
+    (k, mut q): StageArrays<'_, N>,
     y_new: &mut [f64; N],
     (rtol, atol): (f64, f64),
 ) -> f64 {
     let Span { t, y, h, t_new } = span;
     let err = match method {
         Method::Ros34pw2 => {
-            rosenbrock_stages(system, t, y, h, k, y_new);
+            rosenbrock_stages(system, t, y, h, (k, q), y_new);
             let mut sum = 0.0;
             for i in 0..N {
                 let mut e = 0.0;
@@ -267,14 +339,14 @@ pub(crate) fn attempt<const N: usize, S: System<N> + ?Sized>(
                 t,
                 y,
                 h,
-                k,
+                (k, q),
                 DP5_A,
                 DP5_C,
                 [0, 1, 2, 3, 4, 5, 6],
                 [1, 2, 3, 4, 5]
             );
             *y_new = combine!(y, h, DP5_A[6], k, [0, 1, 2, 3, 4, 5, 6]);
-            system.rhs(t_new, y_new, &mut k[6]);
+            evaluate!(system, t_new, y_new, k, 6, q, 6);
             let e = weighted!(DP5_E, k, [0, 1, 2, 3, 4, 5, 6]);
             let mut sum = 0.0;
             for i in 0..N {
@@ -289,15 +361,22 @@ pub(crate) fn attempt<const N: usize, S: System<N> + ?Sized>(
                 t,
                 y,
                 h,
-                k,
+                (k, q),
                 DOP853_A,
                 DOP853_C,
                 [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
                 [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
             );
-            *y_new = combine!(y, h, DOP853_B, k, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]);
-            let e5 = weighted!(DOP853_E5, k, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]);
-            let e3 = weighted!(DOP853_E3, k, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]);
+            let (sum, e5, e3) = combine_and_weighted!(
+                y,
+                h,
+                DOP853_B,
+                DOP853_E5,
+                DOP853_E3,
+                k,
+                [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
+            );
+            *y_new = sum;
             let (mut s5, mut s3) = (0.0, 0.0);
             for i in 0..N {
                 let sc = scale(y[i], y_new[i], rtol, atol);
@@ -332,26 +411,26 @@ pub(crate) fn step<const N: usize, S: System<N> + ?Sized>(
     method: Method,
     system: &S,
     span: Span<'_, N>,
-    k: &mut Stages<N>,
+    (k, mut q): StageArrays<'_, N>,
     y_new: &mut [f64; N],
 ) {
     let Span { t, y, h, t_new } = span;
     match method {
-        Method::Ros34pw2 => rosenbrock_stages(system, t, y, h, k, y_new),
+        Method::Ros34pw2 => rosenbrock_stages(system, t, y, h, (k, q), y_new),
         Method::Dp5 => {
             stages!(
                 system,
                 t,
                 y,
                 h,
-                k,
+                (k, q),
                 DP5_A,
                 DP5_C,
                 [0, 1, 2, 3, 4, 5, 6],
                 [1, 2, 3, 4, 5]
             );
             *y_new = combine!(y, h, DP5_A[6], k, [0, 1, 2, 3, 4, 5, 6]);
-            system.rhs(t_new, y_new, &mut k[6]);
+            evaluate!(system, t_new, y_new, k, 6, q, 6);
         }
         Method::Dop853 => {
             stages!(
@@ -359,7 +438,7 @@ pub(crate) fn step<const N: usize, S: System<N> + ?Sized>(
                 t,
                 y,
                 h,
-                k,
+                (k, q),
                 DOP853_A,
                 DOP853_C,
                 [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
@@ -370,37 +449,27 @@ pub(crate) fn step<const N: usize, S: System<N> + ?Sized>(
     }
 }
 
-/// Completes an accepted DOP853 step: the FSAL-like stage `k[12] = f(t_new, y_new)` and the three
-/// dense-output stages `k[13..16]`. Returns `false` if any of them is not finite. No-op for DOPRI5.
+/// Completes an accepted step: DOP853's FSAL-like stage `k[12] = f(t_new, y_new)` (its three
+/// dense-output stages are left to [`interpolant`]), ROS34PW2's `k[5] = f(t_new, y_new)`.
+/// Returns `false` if it is not finite. No-op for DOPRI5.
 #[inline]
 pub(crate) fn finish<const N: usize, S: System<N> + ?Sized>(
     method: Method,
     system: &S,
     span: Span<'_, N>,
-    k: &mut Stages<N>,
+    (k, mut q): StageArrays<'_, N>,
     y_new: &[f64; N],
 ) -> bool {
-    let Span { t, y, h, t_new } = span;
+    let Span { t_new, .. } = span;
     match method {
         Method::Dp5 => true,
         Method::Ros34pw2 => {
-            system.rhs(t_new, y_new, &mut k[5]);
+            evaluate!(system, t_new, y_new, k, 5, q, 5);
             all_finite(&k[5])
         }
         Method::Dop853 => {
-            system.rhs(t_new, y_new, &mut k[12]);
-            stages!(
-                system,
-                t,
-                y,
-                h,
-                k,
-                DOP853_A,
-                DOP853_C,
-                [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
-                [13, 14, 15]
-            );
-            k[12..16].iter().all(all_finite)
+            evaluate!(system, t_new, y_new, k, 12, q, 12);
+            all_finite(&k[12])
         }
     }
 }
@@ -415,15 +484,82 @@ pub(crate) const fn fsal_index(method: Method) -> usize {
     }
 }
 
-/// Builds the continuous extension of a completed step (after [`attempt`] and [`finish`]).
+/// The step `(t, y) → (t_new, y_new)` whose stages `k` are complete (after [`attempt`] and
+/// [`finish`]), with the quadrature's integrals over the step and its integrands at the end
+/// when `q` holds them; its interpolant is built when first needed ([`interpolant`]). The
+/// stages go into `spare` (an earlier step's block) when no clone shares it, else into a new
+/// block.
 #[inline]
-pub(crate) fn dense<const N: usize>(
+pub(crate) fn dense<'s, const N: usize, S: System<N>>(
+    system: &'s S,
     method: Method,
     span: Span<'_, N>,
     y_new: &[f64; N],
     k: &Stages<N>,
-) -> DenseStep<N> {
+    q: Option<&QuadratureStages>,
+    spare: Option<std::rc::Rc<[[f64; N]; 13]>>,
+) -> DenseStep<'s, N> {
     let Span { t, y, h, t_new } = span;
+    let quadrature = q.map_or([[0.0; QUADRATURES]; 2], |q| {
+        let sum = match method {
+            Method::Dp5 => integral(h, &DP5_A[6], q),
+            Method::Dop853 => integral(h, &DOP853_B, q),
+            Method::Ros34pw2 => integral(h, &ROS34PW2_B, q),
+        };
+        [sum, q[fsal_index(method)]]
+    });
+    let fresh = || std::rc::Rc::new(core::array::from_fn(|j| k[j]));
+    let stages = match spare {
+        Some(mut block) => match std::rc::Rc::get_mut(&mut block) {
+            Some(unshared) => {
+                unshared.copy_from_slice(&k[..13]);
+                block
+            }
+            None => fresh(),
+        },
+        None => fresh(),
+    };
+    DenseStep {
+        system,
+        method,
+        t_start: t,
+        t_end: t_new,
+        h,
+        y_start: *y,
+        y_end: *y_new,
+        stages,
+        coefficients: std::cell::OnceCell::new(),
+        quadrature: quadrature[0],
+        quadrature_end: quadrature[1],
+    }
+}
+
+/// The continuous extension's coefficients `F₁..F₆` of a step from its stages `k_0..k_12`
+/// (DOP853: with its three dense-output stages, evaluated here).
+pub(crate) fn interpolant<const N: usize>(
+    method: Method,
+    system: &dyn System<N>,
+    span: Span<'_, N>,
+    y_new: &[f64; N],
+    stages: &[[f64; N]; 13],
+) -> [[f64; N]; 6] {
+    let Span { t, y, h, .. } = span;
+    let mut k: Stages<N> = [[0.0; N]; 16];
+    k[..13].copy_from_slice(stages);
+    if method == Method::Dop853 {
+        let mut q: Option<&mut QuadratureStages> = None;
+        stages!(
+            system,
+            t,
+            y,
+            h,
+            (k, q),
+            DOP853_A,
+            DOP853_C,
+            [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
+            [13, 14, 15]
+        );
+    }
     let mut c = [[0.0; N]; 6];
     match method {
         // Cubic Hermite on f(t, y) = k[0] and f(t_new, y_new) = k[5], in DOPRI5's nested form
@@ -481,7 +617,7 @@ pub(crate) fn dense<const N: usize>(
             }
         }
     }
-    DenseStep::new(method, t, t_new, h, *y, *y_new, c)
+    c
 }
 
 /// Evaluates a continuous extension at `x = (t − t_start)/h`.
@@ -584,6 +720,21 @@ mod tests {
         assert_eq!(
             weighted!(DP5_D, k, [0, 1, 2, 3, 4, 5, 6]),
             looped(&DP5_D, &k)
+        );
+        let (y_new, e5, e3) = combine_and_weighted!(
+            &y,
+            h,
+            DOP853_B,
+            DOP853_E5,
+            DOP853_E3,
+            k,
+            [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
+        );
+        let b = cols12(&DOP853_B);
+        let want: [f64; N] = core::array::from_fn(|i| y[i] + h * b[i]);
+        assert_eq!(
+            (y_new, e5, e3),
+            (want, cols12(&DOP853_E5), cols12(&DOP853_E3))
         );
         // And the sums are not trivially zero.
         assert!(looped(&DOP853_E5, &k).iter().all(|v| v.abs() > 0.0));

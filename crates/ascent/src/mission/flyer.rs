@@ -12,7 +12,7 @@ use crate::dynamics::{EquationsOfMotion, PoweredFlight};
 use crate::flight::{EventKind, FlightError};
 use crate::guidance::{Handover, Phase};
 use crate::launch::LaunchFrame;
-use crate::recorder::{FlightLog, Flown, SegmentRecorder};
+use crate::recorder::{CallSteps, FlightLog, Flown, SegmentRecorder};
 use crate::state::{self, State};
 use crate::trajectory::{Observables, Sample};
 
@@ -180,7 +180,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
             self.log.samples.push(start.clone());
         }
         if self.descending_on_surface() {
-            rec.settle(eom);
+            rec.settle(eom, &CallSteps::default());
             self.log.absorb(rec);
             return Err(Box::new(self.log.samples.last().cloned().unwrap_or(start)));
         }
@@ -222,6 +222,8 @@ impl<'a, const N: usize> Flyer<'a, N> {
         let t_stop = conditions.time_s.map_or(t_end, |t| t.min(t_end));
         // The events' meanings, in the table's order (kept from call to call: no allocation).
         let mut tags = std::mem::take(&mut self.tags);
+        // The steps around the peaks, which live as long as the equations that flew them.
+        let mut steps = CallSteps::default();
         let watch = loop {
             let layers = self.layers.watches();
             let boundary = |w: Option<Watch>| match w {
@@ -267,7 +269,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
                 t_stop,
                 &events,
                 &self.integrator,
-                &mut |step| rec.on_step(eom, step),
+                &mut |step| rec.on_step(eom, step, &mut steps),
             )
             .map_err(|source| FlightError::Integration {
                 stage,
@@ -292,7 +294,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
             }
         };
         self.tags = tags;
-        rec.settle(eom);
+        rec.settle(eom, &steps);
         Ok(watch)
     }
 
