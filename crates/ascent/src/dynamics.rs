@@ -335,18 +335,6 @@ impl EquationsOfMotion<'_> {
         }
     }
 
-    /// The aerodynamic force (N, PCI) at an integrated vector: drag, and a rigid body's normal
-    /// force.
-    #[inline]
-    pub fn aero_force_at<const N: usize>(&self, _t: f64, y: &[f64; N]) -> Vector3<f64> {
-        match self.rigid_body.zip(RigidView::of(y)) {
-            Some((body, view)) => self.rigid_aero(body, &view).0,
-            None => self.drag.as_ref().map_or_else(Vector3::zeros, |d| {
-                d.force(self.body, &State::from_vector(y))
-            }),
-        }
-    }
-
     /// The gimbal angles' rates (rad/s) at an integrated vector of a rigid body with attitude
     /// control; `None` otherwise.
     pub fn gimbal_rates_at<const N: usize>(&self, t: f64, y: &[f64; N]) -> Option<[f64; 2]> {
