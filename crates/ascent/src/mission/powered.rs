@@ -371,6 +371,8 @@ impl<'a, const N: usize> Flyer<'a, N> {
         let mut held: Option<Flown> = None;
         // The law's notes already taken (by a cycle found not quiet), logged next.
         let mut notes: Option<Vec<String>> = None;
+        // The law's event directions already read (by a cycle's quietness check), used next.
+        let mut directions: Option<Vec<Direction>> = None;
         loop {
             let phase = law.phase();
             for note in notes.take().unwrap_or_else(|| law.take_notes()) {
@@ -395,7 +397,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
                     let start = sample_at(&self.obs, &eom, (k + 1, phase), self.t, &self.y);
                     modes.log(&mut self.log, k, (phase, throttle), start);
                 }
-                let law_events = law_ref.events();
+                let law_events = directions.take().unwrap_or_else(|| law_ref.events());
                 // The law's event functions, without an allocation for the few a law has.
                 let function = |index| LawEvent {
                     law: law_ref,
@@ -504,6 +506,7 @@ impl<'a, const N: usize> Flyer<'a, N> {
                         transition = law.start(self.t, &state, &ctx);
                     }
                     let taken = law.take_notes();
+                    let now = law.events();
                     // Quiet: the law steers on in the same phase, throttle mode and events,
                     // with nothing to say. The span then goes on, no row and no peak search
                     // here; anything else ends it here as a segment would have.
@@ -511,7 +514,8 @@ impl<'a, const N: usize> Flyer<'a, N> {
                         && taken.is_empty()
                         && law.phase() == phase
                         && law.throttle_mode() == throttle
-                        && law.events() == law_events;
+                        && now == law_events;
+                    directions = Some(now);
                     if quiet {
                         if let Some(rec) = &mut span {
                             self.log.fold_budget(rec);
