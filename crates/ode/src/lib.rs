@@ -13,6 +13,12 @@
 //!   with the matrix I − hγ J, J the rows of ∂f/∂y the system gives for its stiff components
 //!   ([`System::stiff_rows`], the others 0; a W-method keeps its order for any such
 //!   approximation of the Jacobian), and its dense output is the cubic Hermite interpolant.
+//! - [`Method::Ark436`]: the additive (IMEX) Runge–Kutta pair ARK4(3)6L\[2\]SA of Kennedy and
+//!   Carpenter (*Appl. Numer. Math.* 44, 2003, pp. 139–181), order 4 with an embedded order 3,
+//!   6 stages: explicit in the system's non-stiff part and an L-stable, stiffly accurate ESDIRK
+//!   (γ = 1/4) in its stiff part `f_I`, whose stage equations `Y = z + hγ f_I(t, Y)` the
+//!   system solves itself ([`System::imex_stage`]); without a stiff part it is the explicit
+//!   4(3) pair. Cubic Hermite dense output.
 //!
 //! Events are located on the dense output with a bracketing root finder, so an event time does
 //! not depend on where the steps fell. A terminal event ends the integration with the state
@@ -97,6 +103,36 @@ pub trait System<const N: usize> {
     fn stiff_rows(&self, _t: f64, _y: &[f64; N], _f: &[f64; N], rows: &mut StiffRows<N>) {
         rows.count = 0;
     }
+
+    /// One stage of the additive method [`Method::Ark436`], for a system split as
+    /// `f = f_E + f_I` with `f_I` its stiff part: solves the stage equation
+    /// `Y = z + hγ f_I(t, Y)` for `Y` (given `z` and `hγ`; `hγ = 0` gives `Y = z`), and writes
+    /// `Y` into `y`, `f(t, Y)` (the whole right-hand side, as [`System::rhs`]) into `f`,
+    /// `f_I(t, Y)` into `f_implicit` and, when `q` is given, the quadrature integrands at
+    /// `(t, Y)` into it. The method treats `f − f_I` explicitly.
+    ///
+    /// The default has no stiff part (`Y = z`, `f_I = 0`): the method is then its explicit
+    /// tableau. A system whose stiff rows depend on the others only through values it computes
+    /// anyway solves them here at the cost of one evaluation.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn imex_stage(
+        &self,
+        t: f64,
+        z: &[f64; N],
+        _hg: f64,
+        y: &mut [f64; N],
+        f: &mut [f64; N],
+        f_implicit: &mut [f64; N],
+        q: Option<&mut Quadrature>,
+    ) {
+        *y = *z;
+        match q {
+            Some(q) => self.rhs_quadrature(t, z, f, q),
+            None => self.rhs(t, z, f),
+        }
+        *f_implicit = [0.0; N];
+    }
 }
 
 /// Up to [`StiffRows::MAX`] rows of a Jacobian: row `r < count` is `∂f_i/∂y` with
@@ -143,15 +179,19 @@ pub enum Method {
     /// Rosenbrock-W ROS34PW2, order 3(2), linearly implicit in the system's stiff rows,
     /// with the cubic Hermite dense output.
     Ros34pw2,
+    /// Kennedy–Carpenter ARK4(3)6L\[2\]SA, order 4(3): explicit in the non-stiff part, ESDIRK in
+    /// the stiff part the system solves ([`System::imex_stage`]); cubic Hermite dense output.
+    Ark436,
 }
 
 impl Method {
-    /// Order of the propagated solution (5, 8 or 3).
+    /// Order of the propagated solution (5, 8, 3 or 4).
     pub const fn order(self) -> u32 {
         match self {
             Method::Dp5 => 5,
             Method::Dop853 => 8,
             Method::Ros34pw2 => 3,
+            Method::Ark436 => 4,
         }
     }
 }
@@ -237,8 +277,9 @@ pub struct Stats {
     /// stages and event snapping).
     ///
     /// For a run without events and with finite derivatives throughout: DOPRI5 makes
-    /// `6·(accepted + rejected) + 1` evaluations and DOP853 `11·(accepted + rejected) +
-    /// accepted + 1`, plus 1 when the initial step is chosen by `hinit`. A DOP853 step in which an
+    /// `6·(accepted + rejected) + 1` evaluations, DOP853 `11·(accepted + rejected) +
+    /// accepted + 1` and ARK4(3)6L `5·(accepted + rejected) + accepted + 1` (each of its stage
+    /// evaluations [`System::imex_stage`] counts as one), plus 1 when the initial step is chosen by `hinit`. A DOP853 step in which an
     /// event is located adds its interpolant's 3 dense-output stages; a terminal event adds 6
     /// (DOPRI5) or 12 (DOP853) for the snapping step, unless the event falls exactly on the end of
     /// the step (which needs neither). The dense-output stages of a step whose interior only the
@@ -260,7 +301,7 @@ impl std::ops::AddAssign for Stats {
 /// (`t_end < t_start` when integrating backwards).
 ///
 /// The interpolant is DOPRI5's `contd5` (order 4) or DOP853's `contd8` (order 7) of Hairer's
-/// codes, in the nested form `y₀ + θ(Δ + (1−θ)(F₁ + θ(F₂ + …)))` with `θ = (t − t_start)/h`.
+/// codes (ROS34PW2 and ARK4(3)6L: the cubic Hermite interpolant of the ends), in the nested form `y₀ + θ(Δ + (1−θ)(F₁ + θ(F₂ + …)))` with `θ = (t − t_start)/h`.
 ///
 /// When the system gives quadrature integrands ([`System::has_quadrature`]) the step also
 /// carries their integrals over it and their values at its end (zero otherwise).
@@ -282,7 +323,8 @@ pub struct DenseStep<'s, const N: usize> {
     y_start: [f64; N],
     y_end: [f64; N],
     /// The stages `k_0..k_12` the interpolant is built from (DOPRI5: `k_0..k_6`; ROS34PW2:
-    /// `f(t_start, y_start)` and `f(t_end, y_end)` in `k_0` and `k_5`), on the heap and shared by
+    /// `f(t_start, y_start)` and `f(t_end, y_end)` in `k_0` and `k_5`; ARK4(3)6L: in `k_0` and
+    /// `k_12`), on the heap and shared by
     /// the step's clones, so that a step moves and clones at the size of its interpolant.
     stages: std::rc::Rc<[[f64; N]; 13]>,
     /// `F₁..F₆` (DOPRI5 uses `F₁..F₃`; `F₀ = y_end − y_start`), once built.
@@ -372,7 +414,7 @@ impl<const N: usize> DenseStep<'_, N> {
     }
     /// The integrals `∫ q dt` of the system's quadrature integrands over the step (signed like
     /// `h`), by the step's own weights: DOP853's 8th-order `b`, DOPRI5's 5th-order, ROS34PW2's
-    /// 3rd-order. Zero when the system gives none.
+    /// 3rd-order, ARK4(3)6L's 4th-order. Zero when the system gives none.
     #[inline]
     pub fn quadrature(&self) -> &Quadrature {
         &self.quadrature
@@ -488,6 +530,9 @@ pub enum Error {
 struct Controller {
     /// Exponent of the error in the step factor.
     expo1: f64,
+    /// Exponent of the error in the shrink factor after a rejection (ARK4(3)6L: the estimate
+    /// behaves as h² in a stiff transient, its stage order, not as h⁴; the others: `expo1`).
+    expo_reject: f64,
     /// Lund stabilisation exponent (PI controller).
     beta: f64,
     safe: f64,
@@ -503,6 +548,7 @@ impl Controller {
             // DOPRI5: beta = 0.04, expo1 = 0.2 − 0.75·beta, facmin 0.2, facmax 10.
             Method::Dp5 => Controller {
                 expo1: 0.2 - 0.75 * 0.04,
+                expo_reject: 0.2 - 0.75 * 0.04,
                 beta: 0.04,
                 safe: 0.9,
                 facc1: 1.0 / 0.2,
@@ -511,6 +557,7 @@ impl Controller {
             // DOP853: beta = 0, expo1 = 1/8, facmin 0.333, facmax 6.
             Method::Dop853 => Controller {
                 expo1: 1.0 / 8.0,
+                expo_reject: 1.0 / 8.0,
                 beta: 0.0,
                 safe: 0.9,
                 facc1: 1.0 / 0.333,
@@ -520,6 +567,17 @@ impl Controller {
             // facmax 6 (as Hairer's RODAS).
             Method::Ros34pw2 => Controller {
                 expo1: 1.0 / 3.0,
+                expo_reject: 1.0 / 3.0,
+                beta: 0.0,
+                safe: 0.9,
+                facc1: 1.0 / 0.2,
+                facc2: 1.0 / 6.0,
+            },
+            // ARK4(3)6L[2]SA: the embedded order-3 solution's error is O(h⁴); facmin 0.2,
+            // facmax 6.
+            Method::Ark436 => Controller {
+                expo1: 1.0 / 4.0,
+                expo_reject: 1.0 / 2.0,
                 beta: 0.0,
                 safe: 0.9,
                 facc1: 1.0 / 0.2,
@@ -637,16 +695,12 @@ pub fn integrate<'s, const N: usize, S: System<N>>(
     let dir = if t_end > t0 { 1.0 } else { -1.0 };
     let ctl = Controller::of(method);
     let (rtol, atol, hmax) = (options.rtol, options.atol, options.max_step);
-    let fsal = fsal_index(method);
 
     let mut k: Stages<N> = [[0.0; N]; 16];
     // The quadrature integrands at each stage, when the system gives them.
     let mut quadrature_stages: QuadratureStages = [[0.0; QUADRATURES]; 16];
     let mut qk = system.has_quadrature().then_some(&mut quadrature_stages);
-    match qk.as_mut() {
-        Some(q) => system.rhs_quadrature(t0, &y0, &mut k[0], &mut q[0]),
-        None => system.rhs(t0, &y0, &mut k[0]),
-    }
+    rk::first(method, system, t0, &y0, (&mut k, qk.as_deref_mut()));
     stats.evaluations += 1;
     if !all_finite(&k[0]) {
         return Err(Error::NonFinite { t: t0 });
@@ -731,7 +785,12 @@ pub fn integrate<'s, const N: usize, S: System<N>>(
         if err > 1.0 {
             // Rejected: shrink (by at most 1/facmin; by exactly that for a non-finite trial).
             stats.rejected_steps += 1;
-            h /= (fac11 / ctl.safe).min(ctl.facc1);
+            let shrink = if ctl.expo_reject == ctl.expo1 {
+                fac11
+            } else {
+                err.powf(ctl.expo_reject)
+            };
+            h /= (shrink / ctl.safe).min(ctl.facc1);
             reject = true;
             continue;
         }
@@ -875,10 +934,7 @@ pub fn integrate<'s, const N: usize, S: System<N>>(
         spare = Some(step.stages);
         t = t_new;
         y = y_new;
-        k[0] = k[fsal];
-        if let Some(q) = qk.as_mut() {
-            q[0] = q[fsal];
-        }
+        rk::carry(method, (&mut k, qk.as_deref_mut()));
         std::mem::swap(&mut g_prev, &mut g_new);
         if last {
             return Ok(Solution {
@@ -920,7 +976,7 @@ pub fn integrate_fixed<const N: usize, S: System<N> + ?Sized>(
             t0 + (i + 1) as f64 * h
         };
         if i == 0 || method != Method::Dp5 {
-            system.rhs(t, &y, &mut k[0]);
+            rk::first(method, system, t, &y, (&mut k, None));
         } else {
             k[0] = k[fsal_index(method)];
         }

@@ -49,6 +49,7 @@ pub(crate) const fn attempt_evaluations(method: Method) -> u64 {
         Method::Dp5 => 6,
         Method::Dop853 => 11,
         Method::Ros34pw2 => 3,
+        Method::Ark436 => 5,
     }
 }
 
@@ -58,13 +59,14 @@ pub(crate) const fn finish_evaluations(method: Method) -> u64 {
         Method::Dp5 => 0,
         Method::Dop853 => 1,
         Method::Ros34pw2 => 1,
+        Method::Ark436 => 1,
     }
 }
 
 /// Evaluations to build a step's interpolant (DOP853's three dense-output stages).
 pub(crate) const fn interpolant_evaluations(method: Method) -> u64 {
     match method {
-        Method::Dp5 | Method::Ros34pw2 => 0,
+        Method::Dp5 | Method::Ros34pw2 | Method::Ark436 => 0,
         Method::Dop853 => 3,
     }
 }
@@ -252,6 +254,69 @@ fn rosenbrock_stages<const N: usize, S: System<N> + ?Sized>(
     }
 }
 
+/// The stages of the additive Runge–Kutta pair ARK4(3)6L\[2\]SA (Kennedy & Carpenter 2003):
+///
+/// ```text
+/// z_i = y + h Σ_{j<i} (a^E_ij f_E(Y_j) + a^I_ij f_I(Y_j)),   Y_i = z_i + hγ f_I(t + c_i h, Y_i)
+/// y_new = y + h Σ b_j (f_E(Y_j) + f_I(Y_j))
+/// ```
+///
+/// with the system solving each stage equation ([`System::imex_stage`]). On entry
+/// `k[0] = f(t, y)` and `k[6] = f_I(t, y)`; on exit `k[j] = f(Y_j)` and `k[6 + j] = f_I(Y_j)`,
+/// j = 0..6, so that `f_E(Y_j) = k[j] − k[6 + j]`. Stage `s`'s quadrature integrands go to
+/// `q[s]`.
+#[inline(always)]
+fn ark_stages<const N: usize, S: System<N> + ?Sized>(
+    system: &S,
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+    (k, mut q): StageArrays<'_, N>,
+    y_new: &mut [f64; N],
+) {
+    let hg = h * ARK436_GAMMA;
+    for s in 1..6 {
+        // z = y + h Σ_j (a^E k_j + (a^I − a^E) k_{6+j}).
+        let mut acc = [0.0; N];
+        for j in 0..s {
+            let (ae, ai) = (ARK436_AE[s][j], ARK436_AI[s][j]);
+            let d = ai - ae;
+            for i in 0..N {
+                acc[i] += ae * k[j][i] + d * k[6 + j][i];
+            }
+        }
+        let mut z = *y;
+        for (zi, a) in z.iter_mut().zip(acc) {
+            *zi += h * a;
+        }
+        let (f, implicit) = k.split_at_mut(6);
+        let mut ys = [0.0; N];
+        let qs = q.as_deref_mut().map(|q| &mut q[s]);
+        system.imex_stage(
+            t + ARK436_C[s] * h,
+            &z,
+            hg,
+            &mut ys,
+            &mut f[s],
+            &mut implicit[s],
+            qs,
+        );
+    }
+    let mut acc = [0.0; N];
+    for j in 0..6 {
+        let b = ARK436_B[j];
+        if b != 0.0 {
+            for (a, &v) in acc.iter_mut().zip(&k[j]) {
+                *a += b * v;
+            }
+        }
+    }
+    *y_new = *y;
+    for (o, a) in y_new.iter_mut().zip(acc) {
+        *o += h * a;
+    }
+}
+
 /// The inverse of the leading `m × m` block of `a` (Gauss–Jordan, partial pivoting); a singular
 /// block gives non-finite entries, which the step's finiteness check rejects.
 fn invert(mut a: [[f64; 4]; 4], m: usize) -> [[f64; 4]; 4] {
@@ -320,6 +385,22 @@ pub(crate) fn attempt<const N: usize, S: System<N> + ?Sized>(
 ) -> f64 {
     let Span { t, y, h, t_new } = span;
     let err = match method {
+        Method::Ark436 => {
+            ark_stages(system, t, y, h, (k, q), y_new);
+            let mut e = [0.0; N];
+            for j in 0..6 {
+                let d = ARK436_B[j] - ARK436_B_HAT[j];
+                for (ei, &v) in e.iter_mut().zip(&k[j]) {
+                    *ei += d * v;
+                }
+            }
+            let mut sum = 0.0;
+            for i in 0..N {
+                let r = h * e[i] / scale(y[i], y_new[i], rtol, atol);
+                sum += r * r;
+            }
+            if N == 0 { 0.0 } else { (sum / N as f64).sqrt() }
+        }
         Method::Ros34pw2 => {
             rosenbrock_stages(system, t, y, h, (k, q), y_new);
             let mut sum = 0.0;
@@ -417,6 +498,7 @@ pub(crate) fn step<const N: usize, S: System<N> + ?Sized>(
     let Span { t, y, h, t_new } = span;
     match method {
         Method::Ros34pw2 => rosenbrock_stages(system, t, y, h, (k, q), y_new),
+        Method::Ark436 => ark_stages(system, t, y, h, (k, q), y_new),
         Method::Dp5 => {
             stages!(
                 system,
@@ -467,6 +549,21 @@ pub(crate) fn finish<const N: usize, S: System<N> + ?Sized>(
             evaluate!(system, t_new, y_new, k, 5, q, 5);
             all_finite(&k[5])
         }
+        Method::Ark436 => {
+            let (end, implicit) = k[12..].split_at_mut(1);
+            let mut y_end = [0.0; N];
+            let q_end = q.as_deref_mut().map(|q| &mut q[12]);
+            system.imex_stage(
+                t_new,
+                y_new,
+                0.0,
+                &mut y_end,
+                &mut end[0],
+                &mut implicit[0],
+                q_end,
+            );
+            all_finite(&k[12])
+        }
         Method::Dop853 => {
             evaluate!(system, t_new, y_new, k, 12, q, 12);
             all_finite(&k[12])
@@ -481,6 +578,41 @@ pub(crate) const fn fsal_index(method: Method) -> usize {
         Method::Dp5 => 6,
         Method::Dop853 => 12,
         Method::Ros34pw2 => 5,
+        Method::Ark436 => 12,
+    }
+}
+
+/// The first stage of a step at `(t, y)`: `k[0] = f(t, y)` (and the quadrature integrands into
+/// `q[0]`); for [`Method::Ark436`] also its stiff part `k[6] = f_I(t, y)`.
+#[inline]
+pub(crate) fn first<const N: usize, S: System<N> + ?Sized>(
+    method: Method,
+    system: &S,
+    t: f64,
+    y: &[f64; N],
+    (k, mut q): StageArrays<'_, N>,
+) {
+    if method == Method::Ark436 {
+        let (f, implicit) = k.split_at_mut(6);
+        let mut y_same = [0.0; N];
+        let q0 = q.as_deref_mut().map(|q| &mut q[0]);
+        system.imex_stage(t, y, 0.0, &mut y_same, &mut f[0], &mut implicit[0], q0);
+    } else {
+        evaluate!(system, t, y, k, 0, q, 0);
+    }
+}
+
+/// Moves the evaluation at the end of an accepted step into the first stage of the next one
+/// (`k[0]`, `q[0]`; ARK4(3)6L\[2\]SA also its stiff part `k[6]`).
+#[inline]
+pub(crate) fn carry<const N: usize>(method: Method, (k, q): StageArrays<'_, N>) {
+    let fsal = fsal_index(method);
+    k[0] = k[fsal];
+    if method == Method::Ark436 {
+        k[6] = k[13];
+    }
+    if let Some(q) = q {
+        q[0] = q[fsal];
     }
 }
 
@@ -505,6 +637,7 @@ pub(crate) fn dense<'s, const N: usize, S: System<N>>(
             Method::Dp5 => integral(h, &DP5_A[6], q),
             Method::Dop853 => integral(h, &DOP853_B, q),
             Method::Ros34pw2 => integral(h, &ROS34PW2_B, q),
+            Method::Ark436 => integral(h, &ARK436_B, q),
         };
         [sum, q[fsal_index(method)]]
     });
@@ -562,14 +695,15 @@ pub(crate) fn interpolant<const N: usize>(
     }
     let mut c = [[0.0; N]; 6];
     match method {
-        // Cubic Hermite on f(t, y) = k[0] and f(t_new, y_new) = k[5], in DOPRI5's nested form
-        // with its quartic term zero.
-        Method::Ros34pw2 => {
+        // Cubic Hermite on f(t, y) = k[0] and f(t_new, y_new) (ROS34PW2: k[5]; ARK: k[12]), in
+        // DOPRI5's nested form with its quartic term zero.
+        Method::Ros34pw2 | Method::Ark436 => {
+            let end = fsal_index(method);
             for i in 0..N {
                 let dy = y_new[i] - y[i];
                 let bspl = h * k[0][i] - dy;
                 c[0][i] = bspl;
-                c[1][i] = dy - h * k[5][i] - bspl;
+                c[1][i] = dy - h * k[end][i] - bspl;
             }
         }
         Method::Dp5 => {
@@ -638,7 +772,7 @@ pub(crate) fn eval_dense<const N: usize>(
                 out[i] = y[i] + x * (dy + x1 * (c[0][i] + x * (c[1][i] + x1 * c[2][i])));
             }
         }
-        Method::Ros34pw2 => {
+        Method::Ros34pw2 | Method::Ark436 => {
             for i in 0..N {
                 let dy = y_new[i] - y[i];
                 out[i] = y[i] + x * (dy + x1 * (c[0][i] + x * c[1][i]));

@@ -1,4 +1,4 @@
-//! Butcher tableaux of the two Dormand–Prince pairs.
+//! Butcher tableaux of the two Dormand–Prince pairs, ROS34PW2 and ARK4(3)6L\[2\]SA.
 //!
 //! Both follow Hairer, Nørsett & Wanner, *Solving Ordinary Differential Equations I* (2nd ed.,
 //! 1993), Sec. II.5 and II.6, and Hairer's Fortran codes `DOPRI5` and `DOP853`.
@@ -196,3 +196,181 @@ pub(crate) const ROS34PW2_B_HAT: [f64; 4] = [
     0.5,
     2.179_332_607_542_295e-1,
 ];
+
+// ARK4(3)6L[2]SA: C. A. Kennedy and M. H. Carpenter, "Additive Runge–Kutta schemes for
+// convection–diffusion–reaction equations", Appl. Numer. Math. 44 (2003) 139–181 (also
+// NASA/TM-2001-211038): an explicit tableau (ERK) and an L-stable, stiffly
+// accurate ESDIRK with γ = 1/4 and stage order 2, sharing the nodes c, the order-4 weights b
+// (= the ESDIRK's last row) and the embedded order-3 weights b̂. The rationals as the paper
+// prints them (SUNDIALS ARKODE ships the same numbers as `ARK436L2SA_ERK_6_3_4` and
+// `ARK436L2SA_DIRK_6_3_4`).
+
+/// The ESDIRK's diagonal γ.
+pub(crate) const ARK436_GAMMA: f64 = 0.25;
+
+/// Nodes `c_i`.
+pub(crate) const ARK436_C: [f64; 6] = [0.0, 0.5, 83.0 / 250.0, 31.0 / 50.0, 17.0 / 20.0, 1.0];
+
+/// The explicit tableau `a^E_ij` (strictly lower).
+#[rustfmt::skip]
+pub(crate) const ARK436_AE: [[f64; 6]; 6] = [
+    [0.0; 6],
+    [0.5, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [13861.0 / 62500.0, 6889.0 / 62500.0, 0.0, 0.0, 0.0, 0.0],
+    [
+        -116923316275.0 / 2393684061468.0,
+        -2731218467317.0 / 15368042101831.0,
+        9408046702089.0 / 11113171139209.0,
+        0.0, 0.0, 0.0,
+    ],
+    [
+        -451086348788.0 / 2902428689909.0,
+        -2682348792572.0 / 7519795681897.0,
+        12662868775082.0 / 11960479115383.0,
+        3355817975965.0 / 11060851509271.0,
+        0.0, 0.0,
+    ],
+    [
+        647845179188.0 / 3216320057751.0,
+        73281519250.0 / 8382639484533.0,
+        552539513391.0 / 3454668386233.0,
+        3354512671639.0 / 8306763924573.0,
+        4040.0 / 17871.0,
+        0.0,
+    ],
+];
+
+/// The implicit (ESDIRK) tableau `a^I_ij`, the diagonal γ included (`a^I_00 = 0`: the first
+/// stage is explicit).
+#[rustfmt::skip]
+pub(crate) const ARK436_AI: [[f64; 6]; 6] = [
+    [0.0; 6],
+    [0.25, 0.25, 0.0, 0.0, 0.0, 0.0],
+    [8611.0 / 62500.0, -1743.0 / 31250.0, 0.25, 0.0, 0.0, 0.0],
+    [5012029.0 / 34652500.0, -654441.0 / 2922500.0, 174375.0 / 388108.0, 0.25, 0.0, 0.0],
+    [
+        15267082809.0 / 155376265600.0,
+        -71443401.0 / 120774400.0,
+        730878875.0 / 902184768.0,
+        2285395.0 / 8070912.0,
+        0.25,
+        0.0,
+    ],
+    [82889.0 / 524892.0, 0.0, 15625.0 / 83664.0, 69875.0 / 102672.0, -2260.0 / 8211.0, 0.25],
+];
+
+/// Order-4 weights `b` (both parts; the ESDIRK's last row: stiffly accurate).
+pub(crate) const ARK436_B: [f64; 6] = [
+    82889.0 / 524892.0,
+    0.0,
+    15625.0 / 83664.0,
+    69875.0 / 102672.0,
+    -2260.0 / 8211.0,
+    0.25,
+];
+
+/// Embedded order-3 weights `b̂` (both parts).
+pub(crate) const ARK436_B_HAT: [f64; 6] = [
+    4586570599.0 / 29645900160.0,
+    0.0,
+    178811875.0 / 945068544.0,
+    814220225.0 / 1159782912.0,
+    -3700637.0 / 11593932.0,
+    61727.0 / 225920.0,
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `Σ_j a_ij v_j` for each stage i.
+    fn times(a: &[[f64; 6]; 6], v: &[f64; 6]) -> [f64; 6] {
+        core::array::from_fn(|i| (0..6).map(|j| a[i][j] * v[j]).sum())
+    }
+
+    fn dot(b: &[f64; 6], v: &[f64; 6]) -> f64 {
+        b.iter().zip(v).map(|(x, y)| x * y).sum()
+    }
+
+    /// The order conditions of the additive pair ARK4(3)6L\[2\]SA (Kennedy & Carpenter 2003,
+    /// Sec. 2.1, with shared b and c): every tree to order 4 in each colouring — the explicit
+    /// and implicit tableaux alone and the coupling trees `b a^E a^I c`, `b a^I a^E c` — and the
+    /// embedded weights to order 3; the row sums of both tableaux are the nodes. To 1e-14.
+    #[test]
+    fn ark436_satisfies_its_order_conditions() {
+        let (c, b, bh) = (&ARK436_C, &ARK436_B, &ARK436_B_HAT);
+        let tol = 1e-14;
+        let check = |name: &str, got: f64, want: f64| {
+            assert!((got - want).abs() < tol, "{name}: {got} vs {want}");
+        };
+        let ones = [1.0; 6];
+        let c2: [f64; 6] = core::array::from_fn(|i| c[i] * c[i]);
+        let c3: [f64; 6] = core::array::from_fn(|i| c[i] * c[i] * c[i]);
+        let tableaux = [("E", &ARK436_AE), ("I", &ARK436_AI)];
+        for (name, a) in tableaux {
+            let rows = times(a, &ones);
+            for i in 0..6 {
+                check(&format!("row sum {name}{i}"), rows[i], c[i]);
+            }
+        }
+        assert!(
+            ARK436_AE
+                .iter()
+                .enumerate()
+                .all(|(i, r)| r[i..].iter().all(|&x| x == 0.0))
+        );
+        for (i, row) in ARK436_AI.iter().enumerate().skip(1) {
+            assert_eq!(row[i], ARK436_GAMMA);
+        }
+        assert_eq!(ARK436_AI[5], *b, "stiffly accurate");
+        for (w, order, name) in [(b, 4, "b"), (bh, 3, "b̂")] {
+            check(&format!("{name} 1"), dot(w, &ones), 1.0);
+            check(&format!("{name} c"), dot(w, c), 0.5);
+            check(&format!("{name} c²"), dot(w, &c2), 1.0 / 3.0);
+            for (x, a) in tableaux {
+                check(&format!("{name} a{x}c"), dot(w, &times(a, c)), 1.0 / 6.0);
+            }
+            if order < 4 {
+                continue;
+            }
+            check(&format!("{name} c³"), dot(w, &c3), 0.25);
+            for (x, a) in tableaux {
+                let ac = times(a, c);
+                let cac: [f64; 6] = core::array::from_fn(|i| c[i] * ac[i]);
+                check(&format!("{name} c a{x}c"), dot(w, &cac), 1.0 / 8.0);
+                check(
+                    &format!("{name} a{x}c²"),
+                    dot(w, &times(a, &c2)),
+                    1.0 / 12.0,
+                );
+                for (y, a2) in tableaux {
+                    let aac = times(a, &times(a2, c));
+                    check(&format!("{name} a{x}a{y}c"), dot(w, &aac), 1.0 / 24.0);
+                }
+            }
+        }
+        // The embedded weights are not of order 4 (else the estimate would be no estimate).
+        assert!((dot(bh, &c3) - 0.25).abs() > 1e-4);
+    }
+
+    /// The ESDIRK is L-stable: its stability function R(z) = 1 + z bᵀ (I − zA)⁻¹ 1 vanishes
+    /// at −∞ (stiffly accurate, invertible stages) and stays within the unit disc on the
+    /// negative axis.
+    #[test]
+    fn ark436_implicit_part_is_l_stable() {
+        let r = |z: f64| {
+            // Forward substitution of (I − zA) u = 1 (lower triangular).
+            let mut u = [0.0; 6];
+            for i in 0..6 {
+                let s: f64 = (0..i).map(|j| ARK436_AI[i][j] * u[j]).sum();
+                u[i] = (1.0 + z * s) / (1.0 - z * ARK436_AI[i][i]);
+            }
+            1.0 + z * dot(&ARK436_B, &u)
+        };
+        assert!(r(-1e12).abs() < 1e-9, "R(-1e12) = {}", r(-1e12));
+        for k in 0..200 {
+            let z = -(10f64).powf(-3.0 + 0.05 * k as f64);
+            assert!(r(z).abs() <= 1.0, "R({z}) = {}", r(z));
+        }
+    }
+}

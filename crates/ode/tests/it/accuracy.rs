@@ -206,7 +206,12 @@ fn interpolants_built_late_are_those_built_at_once() {
     // A step's interpolant is built on first use from the step's own stages, even when the
     // observer keeps the step and reads it only after the integration (the integrator reuses
     // the stage block of a step nobody kept): the same numbers, bit for bit.
-    for method in [Method::Dp5, Method::Dop853, Method::Ros34pw2] {
+    for method in [
+        Method::Dp5,
+        Method::Dop853,
+        Method::Ros34pw2,
+        Method::Ark436,
+    ] {
         let opts = options(method, 1e-8);
         let mid = |s: &DenseStep<4>| 0.5 * (s.t_start() + s.t_end());
         let mut at_once = Vec::new();

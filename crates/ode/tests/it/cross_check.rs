@@ -64,7 +64,9 @@ fn theirs_lotka(method: Method, t_end: f64, tol: f64) -> [f64; 2] {
             s.integrate().unwrap();
             *s.y_out().last().unwrap()
         }
-        Method::Ros34pw2 => unreachable!("ode_solvers has no Rosenbrock-W method"),
+        Method::Ros34pw2 | Method::Ark436 => {
+            unreachable!("ode_solvers has neither ROS34PW2 nor ARK4(3)6L")
+        }
     };
     [y[0], y[1]]
 }
@@ -84,7 +86,9 @@ fn theirs_arenstorf(method: Method, t_end: f64, tol: f64) -> [f64; 4] {
             s.integrate().unwrap();
             *s.y_out().last().unwrap()
         }
-        Method::Ros34pw2 => unreachable!("ode_solvers has no Rosenbrock-W method"),
+        Method::Ros34pw2 | Method::Ark436 => {
+            unreachable!("ode_solvers has neither ROS34PW2 nor ARK4(3)6L")
+        }
     };
     [y[0], y[1], y[2], y[3]]
 }

@@ -299,10 +299,13 @@ fn evaluation_count_identities() {
     // Kepler e = 0.9 makes the controller reject steps, so both terms of the identity matter.
     let y0 = kepler_periapsis(0.9);
     let t_end = 2.0 * std::f64::consts::PI;
-    // (method, per attempt, per accepted step, the dense-output stages of an interpolated step)
-    for (method, per_attempt, per_accept, per_interpolant) in
-        [(Method::Dp5, 6, 0, 0), (Method::Dop853, 11, 1, 3)]
-    {
+    // (method, per attempt, per accepted step, the dense-output stages of an interpolated step,
+    // a tolerance at which the controller rejects some steps)
+    for (method, per_attempt, per_accept, per_interpolant, tol) in [
+        (Method::Dp5, 6, 0, 0, 1e-9),
+        (Method::Dop853, 11, 1, 3, 1e-9),
+        (Method::Ark436, 5, 1, 0, 1e-6),
+    ] {
         // With hinit: 1 (f(t0)) + 1 (hinit's Euler probe).
         let s = integrate(
             &kepler,
@@ -310,7 +313,7 @@ fn evaluation_count_identities() {
             y0,
             t_end,
             &[],
-            &options(method, 1e-9),
+            &options(method, tol),
             &mut ignore,
         )
         .unwrap()
@@ -324,7 +327,7 @@ fn evaluation_count_identities() {
         // Given initial step: no hinit.
         let opts = Options {
             initial_step: Some(1e-3),
-            ..options(method, 1e-9)
+            ..options(method, tol)
         };
         let s = integrate(&kepler, 0.0, y0, t_end, &[], &opts, &mut ignore)
             .unwrap()
@@ -348,7 +351,7 @@ fn evaluation_count_identities() {
             y0,
             t_end,
             &events,
-            &options(method, 1e-9),
+            &options(method, tol),
             &mut ignore,
         )
         .unwrap();
@@ -372,7 +375,7 @@ fn evaluation_count_identities() {
             y0,
             t_end,
             &[],
-            &options(method, 1e-9),
+            &options(method, tol),
             &mut |step| {
                 let mid = step.eval(0.5 * (step.t_start() + step.t_end()));
                 assert!(mid.iter().all(|v| v.is_finite()));

@@ -320,7 +320,11 @@ fn event_exactly_at_a_step_end_needs_no_snap() {
     // g = t − 0.5 with a first step of exactly 0.5: g is exactly 0 at the end of the first step,
     // which fires (a zero at the step end counts) without root finding or a snapping step.
     let g = |t: f64, _y: &[f64; 2]| t - 0.5;
-    for (method, per_attempt, per_accept) in [(Method::Dp5, 6, 0), (Method::Dop853, 11, 1)] {
+    for (method, per_attempt, per_accept) in [
+        (Method::Dp5, 6, 0),
+        (Method::Dop853, 11, 1),
+        (Method::Ark436, 5, 1),
+    ] {
         // Loose tolerance, so that the 0.5 step is accepted by both methods.
         let opts = ode::Options {
             initial_step: Some(0.5),

@@ -6,6 +6,7 @@ mod common;
 mod cross_check;
 mod errors_and_stats;
 mod events;
+mod imex;
 mod order;
 mod quadrature;
 mod scipy_reference;

@@ -63,11 +63,12 @@ fn integrate_quadrature<'s, S: System<2>>(
     (sol, sum, steps)
 }
 
-const ALL_METHODS: [(Method, f64, f64); 3] = [
+const ALL_METHODS: [(Method, f64, f64); 4] = [
     // (method, rtol = atol, allowed error of the integrals)
     (Method::Dp5, 1e-10, 1e-8),
     (Method::Dop853, 1e-10, 1e-9),
     (Method::Ros34pw2, 1e-7, 5e-5),
+    (Method::Ark436, 1e-8, 1e-5),
 ];
 
 #[test]
@@ -157,6 +158,7 @@ fn kepler_angle_and_mean_radius_over_a_period() {
         (Method::Dp5, 1e-11, 1e-8),
         (Method::Dop853, 1e-11, 1e-9),
         (Method::Ros34pw2, 1e-8, 1e-4),
+        (Method::Ark436, 1e-9, 1e-5),
     ] {
         let mut sum = [0.0; QUADRATURES];
         let sol = integrate(
