@@ -170,6 +170,52 @@ impl AttitudeControl {
         let tau = self.actuator_time_constant_s;
         [0, 1].map(|i| rho * ((command[i] - gimbal[i]) / (tau * rho)).tanh())
     }
+
+    /// The gimbal angles of an implicit Runge–Kutta stage (`ode::System::imex_stage`): the
+    /// root δ of δ = z + hγ ρ tanh((δ_c − δ)/(τ ρ)) on each axis, for the stage's explicit
+    /// part `z`, the command δ_c (which does not depend on δ) and `hg` = hγ.
+    ///
+    /// g(δ) = δ − z − hγ ρ tanh((δ_c − δ)/(τ ρ)) is increasing for hγ ≥ 0 (g′ = 1 + (hγ/τ)
+    /// sech² ≥ 1), and for either sign g(z − |hγ| ρ) ≤ 0 ≤ g(z + |hγ| ρ): Newton's method
+    /// from the linear lag's root (z + (hγ/τ) δ_c)/(1 + hγ/τ), kept inside that bracket by
+    /// bisection, to round-off (two or three iterations). `hg = 0` gives `z`.
+    pub fn implicit_gimbal(&self, command: &[f64; 2], z: &[f64; 2], hg: f64) -> [f64; 2] {
+        if hg == 0.0 {
+            return *z;
+        }
+        let rho = self.gimbal_rate_rad_s;
+        let tau = self.actuator_time_constant_s;
+        let k = hg / tau;
+        [0, 1].map(|i| {
+            let (c, z) = (command[i], z[i]);
+            let reach = hg.abs() * rho;
+            let (mut lo, mut hi) = (z - reach, z + reach);
+            let mut d = ((z + k * c) / (1.0 + k)).max(lo).min(hi);
+            for _ in 0..60 {
+                let th = ((c - d) / (tau * rho)).tanh();
+                let g = d - z - hg * rho * th;
+                if g > 0.0 {
+                    hi = d;
+                } else if g < 0.0 {
+                    lo = d;
+                } else {
+                    break;
+                }
+                let step = g / (1.0 + k * (1.0 - th * th));
+                let next = d - step;
+                if next >= lo && next <= hi {
+                    d = next;
+                    // Newton's step at round-off (angles below 1e-12 rad count as 0).
+                    if step.abs() <= 4.0 * f64::EPSILON * (d.abs() + 1e-12) {
+                        break;
+                    }
+                } else {
+                    d = 0.5 * (lo + hi);
+                }
+            }
+            d
+        })
+    }
 }
 
 #[cfg(test)]
@@ -222,6 +268,47 @@ mod tests {
         assert!(
             (small[0] - 1e-4 / 0.05).abs() < 1e-4 * 1e-4 / 0.05,
             "{small:?}"
+        );
+    }
+
+    #[test]
+    fn the_implicit_gimbal_solves_its_stage_equation() {
+        let c = AttitudeControl {
+            bandwidth_rad_s: 1.0,
+            damping: 0.7,
+            gimbal_limit_rad: 0.07,
+            gimbal_rate_rad_s: 0.17,
+            actuator_time_constant_s: 0.05,
+            roll_torque_n_m: 100.0,
+            max_attitude_error_rad: 0.3,
+        };
+        // Linear (small error), rate-limited (large error) and step-size extremes, both signs of
+        // the step: the residual δ − z − hγ δ̇(δ) is round-off.
+        for (command, z) in [
+            ([0.001, -0.0005], [0.0, 0.0]),
+            ([0.07, -0.07], [-0.07, 0.07]),
+        ] {
+            for hg in [1e-6, 0.01, 0.25, 5.0, -0.01] {
+                let d = c.implicit_gimbal(&command, &z, hg);
+                let rates = c.gimbal_rates(&command, &d);
+                for i in 0..2 {
+                    // In angle: the residual over g′ ≤ 1 + |hγ|/τ, a few ulps of 0.07 rad.
+                    let residual = d[i] - z[i] - hg * rates[i];
+                    let angle = residual.abs() / (1.0 + hg.abs() / 0.05);
+                    assert!(angle < 1e-16, "{hg}: {residual:e}");
+                }
+                if hg > 0.0 {
+                    // Between z and the command (the lag moves towards it, never past it).
+                    for i in 0..2 {
+                        let (lo, hi) = (z[i].min(command[i]), z[i].max(command[i]));
+                        assert!(d[i] >= lo && d[i] <= hi, "{hg}: {d:?}");
+                    }
+                }
+            }
+        }
+        assert_eq!(
+            c.implicit_gimbal(&[0.05, 0.02], &[0.01, 0.0], 0.0),
+            [0.01, 0.0]
         );
     }
 

@@ -256,18 +256,45 @@ impl EquationsOfMotion<'_> {
         force: &Vector3<f64>,
         direction: &Vector3<f64>,
     ) -> GimballedThrust {
-        let magnitude = force.norm();
-        let arm = props.gimbal_arm_m;
+        let (command, roll) = Self::gimbal_command(control, view, props, force, direction);
+        Self::gimballed_at(&view.gimbal, props, force, command, roll)
+    }
+
+    /// The controller's gimbal command (pitch, yaw) (rad) and roll torque (N m) for a
+    /// controlled rigid body whose engines give `force` along the guidance's `direction`: they
+    /// depend on the attitude, the rates and the mass, not on the gimbal angles.
+    #[inline]
+    fn gimbal_command(
+        control: &AttitudeControl,
+        view: &RigidView,
+        props: &MassProperties,
+        force: &Vector3<f64>,
+        direction: &Vector3<f64>,
+    ) -> ([f64; 2], f64) {
         let t = &props.tensor;
         let inertia = Vector3::new(t.m11, t.m22, t.m33);
-        let (command, roll) = control.command(
+        control.command(
             &view.to_body(direction),
             &view.omega,
             &inertia,
-            magnitude,
-            arm,
-        );
-        let thrust_body = magnitude * thrust_direction_body(&view.gimbal);
+            force.norm(),
+            props.gimbal_arm_m,
+        )
+    }
+
+    /// The thrust of magnitude |`force`| along the engines at `gimbal` and its moment, with
+    /// the controller's `command` and `roll` torque.
+    #[inline]
+    fn gimballed_at(
+        gimbal: &[f64; 2],
+        props: &MassProperties,
+        force: &Vector3<f64>,
+        command: [f64; 2],
+        roll: f64,
+    ) -> GimballedThrust {
+        let magnitude = force.norm();
+        let arm = props.gimbal_arm_m;
+        let thrust_body = magnitude * thrust_direction_body(gimbal);
         // (−l, 0, 0) × T t_b, and the reaction-control roll torque.
         let moment = Vector3::new(roll, arm * thrust_body.z, -arm * thrust_body.y);
         GimballedThrust {
@@ -374,7 +401,7 @@ impl EquationsOfMotion<'_> {
         t: f64,
         y: &[f64; N],
         dydt: &mut [f64; N],
-        mut quadrature: Option<&mut ode::Quadrature>,
+        quadrature: Option<&mut ode::Quadrature>,
     ) {
         let (Some(body), Some(q), Some(view)) =
             (self.rigid_body, state::raw_quaternion(y), RigidView::of(y))
@@ -383,9 +410,30 @@ impl EquationsOfMotion<'_> {
             state::set_point_mass_rates(dydt, &rates);
             return;
         };
+        self.rigid_rates(body, &q, &view, t, dydt, quadrature, None);
+    }
+
+    /// The rigid body's rates (module documentation) into `dydt` and the Δv budget's
+    /// integrands into `quadrature` when given. With `stage = Some(hγ)` the gimbal angles are
+    /// those of an implicit stage (`ode::System::imex_stage`): `view`'s are the stage's
+    /// explicit part z, and the actuator's equation is solved for them with the command
+    /// computed once ([`AttitudeControl::implicit_gimbal`]), before the thrust is turned along
+    /// them. Returns the gimbal angles the rates are at.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn rigid_rates<const N: usize>(
+        &self,
+        body: &RigidBody,
+        q: &nalgebra::Quaternion<f64>,
+        view: &RigidView,
+        t: f64,
+        dydt: &mut [f64; N],
+        mut quadrature: Option<&mut ode::Quadrature>,
+        stage: Option<f64>,
+    ) -> [f64; 2] {
         let state = &view.state;
         let props = body.mass_properties(state.m);
-        let (aero_force, aero_moment) = self.rigid_aero(body, &view);
+        let (aero_force, aero_moment) = self.rigid_aero(body, view);
         let gravity = self.body.gravity(&state.r);
         let mut a = gravity + aero_force / state.m;
         let v_hat = quadrature.as_deref_mut().map(|q| {
@@ -399,10 +447,21 @@ impl EquationsOfMotion<'_> {
         let mut mdot = 0.0;
         // Engines off: the actuator centres the nozzle.
         let mut command = [0.0, 0.0];
+        let mut gimbal = view.gimbal;
+        let solve = |command: &[f64; 2], gimbal: &mut [f64; 2]| {
+            if let (Some(hg), Some(control)) = (stage, &body.control) {
+                *gimbal = control.implicit_gimbal(command, &view.gimbal, hg);
+            }
+        };
+        let mut solved = false;
         if let Some((force, flow, steering)) = self.thrust(t, state) {
             let force = match &body.control {
                 Some(control) => {
-                    let g = Self::gimballed(control, &view, &props, &force, &steering.direction);
+                    let (c, roll) =
+                        Self::gimbal_command(control, view, &props, &force, &steering.direction);
+                    solve(&c, &mut gimbal);
+                    solved = true;
+                    let g = Self::gimballed_at(&gimbal, &props, &force, c, roll);
                     let along_engines = view.body_to_pci * g.thrust_body;
                     a += along_engines / state.m;
                     moment += g.moment;
@@ -419,6 +478,9 @@ impl EquationsOfMotion<'_> {
                 thrust_integrands(q, &force, state.m, v_hat);
             }
         }
+        if !solved {
+            solve(&command, &mut gimbal);
+        }
         state::set_point_mass_rates(dydt, &derivative_vector(&state.v, &a, -mdot));
         // Euler's equations with the tensor's rate: I dω/dt = M − ω × I ω − (dI/dt) ω.
         let omega = &view.omega;
@@ -427,8 +489,9 @@ impl EquationsOfMotion<'_> {
         let gimbal_rates = body
             .control
             .as_ref()
-            .map_or([0.0, 0.0], |c| c.gimbal_rates(&command, &view.gimbal));
-        state::set_attitude_rates(dydt, &quaternion_rate(&q, omega), &omega_dot, &gimbal_rates);
+            .map_or([0.0, 0.0], |c| c.gimbal_rates(&command, &gimbal));
+        state::set_attitude_rates(dydt, &quaternion_rate(q, omega), &omega_dot, &gimbal_rates);
+        gimbal
     }
 }
 
@@ -492,6 +555,39 @@ impl<const N: usize> ode::System<N> for EquationsOfMotion<'_> {
             for r in 0..2 {
                 rows.row[r][j] = (perturbed[r] - rates[r]) / eps;
             }
+        }
+    }
+
+    /// The IMEX split of a controlled rigid body for `ode::Method::Ark436`: the stiff part
+    /// f_I is the gimbal rows' whole rate ρ tanh((δ_c − δ)/(τ ρ)) (0 elsewhere), the rest is
+    /// explicit. The stage's non-stiff rows are z's; the command δ_c depends on them only (the
+    /// attitude, the rates, the mass, the time), so the stage equation is two independent
+    /// scalar equations in δ ([`AttitudeControl::implicit_gimbal`]), solved with the command
+    /// of this one evaluation. Any other vehicle has no stiff part.
+    fn imex_stage(
+        &self,
+        t: f64,
+        z: &[f64; N],
+        hg: f64,
+        y: &mut [f64; N],
+        f: &mut [f64; N],
+        f_implicit: &mut [f64; N],
+        q: Option<&mut ode::Quadrature>,
+    ) {
+        *y = *z;
+        *f_implicit = [0.0; N];
+        let controlled = (self.rigid_body)
+            .filter(|b| b.control.is_some())
+            .zip(state::raw_quaternion(z))
+            .zip(RigidView::of(z));
+        let Some(((body, quaternion), view)) = controlled else {
+            self.rates(t, z, f, q);
+            return;
+        };
+        let gimbal = self.rigid_rates(body, &quaternion, &view, t, f, q, Some(hg));
+        for (entry, angle) in state::GIMBAL_ENTRIES.into_iter().zip(gimbal) {
+            y[entry] = angle;
+            f_implicit[entry] = f[entry];
         }
     }
 }

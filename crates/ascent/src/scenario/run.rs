@@ -128,10 +128,11 @@ impl IntegratorSpec {
             "dop853" => ode::Method::Dop853,
             "dp5" => ode::Method::Dp5,
             "ros34pw2" => ode::Method::Ros34pw2,
+            "ark436" => ode::Method::Ark436,
             other => {
                 return Err(invalid(
                     "integrator.method",
-                    format!("unknown method `{other}` (known: dop853, dp5, ros34pw2)"),
+                    format!("unknown method `{other}` (known: ark436, dop853, dp5, ros34pw2)"),
                 ));
             }
         };

@@ -9,6 +9,7 @@ mod boosters;
 mod common;
 mod fuzz_regressions;
 mod guidance_cycles;
+mod imex_6dof;
 mod j2_coast;
 mod jezero;
 mod liftoff;
