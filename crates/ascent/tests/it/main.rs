@@ -20,6 +20,7 @@ mod nesc_checkcases;
 mod optimal_ascent;
 mod orientation;
 mod peg;
+mod peg_off_path;
 mod peg_predictor;
 mod pitch_table;
 mod plane_targeting;

@@ -241,6 +241,8 @@ pub struct Peg {
     /// Cycles that kept their solution and cycles that solved, in this stage.
     kept_cycles: usize,
     solved_cycles: usize,
+    /// Predictions the solving cycles of this stage flew (each solve's `predictions`).
+    predictions: usize,
     notes: Vec<String>,
 }
 
@@ -275,6 +277,7 @@ impl Peg {
             path: None,
             kept_cycles: 0,
             solved_cycles: 0,
+            predictions: 0,
             notes: Vec::new(),
         }
     }
@@ -283,6 +286,12 @@ impl Peg {
     /// that solved.
     pub fn cycle_counts(&self) -> (usize, usize) {
         (self.kept_cycles, self.solved_cycles)
+    }
+
+    /// Predictions (integrations of the remaining flight under a trial steering) the solving
+    /// cycles of this stage flew, abort-to-orbit searches not counted.
+    pub fn predictions(&self) -> usize {
+        self.predictions
     }
 
     /// The rated thrust and exhaust velocity of the burning stage in the vehicle guidance
@@ -394,6 +403,7 @@ impl Peg {
             state,
             previous.as_ref(),
         );
+        self.predictions += solution.predictions;
         self.last_cycle_s = t;
         self.next_cycle_s = t + self.settings.cycle_s;
         let active = !matches!(self.mode, Mode::Liftoff(_));

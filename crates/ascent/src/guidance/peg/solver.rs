@@ -47,7 +47,7 @@
 //!   linear tangent law), which the tests check. On the seed case it gains 8.5 m/s over
 //!   UPFG's rule without a coast; both are available.
 
-use nalgebra::{Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::plan::{BurnPlan, Schedule};
 use crate::body::Body;
@@ -217,6 +217,12 @@ pub struct PegSolution {
     pub miss_m_s: f64,
     /// Jacobian of the miss in the scaled unknowns, for the next cycle's Newton steps.
     jacobian: Matrix6<f64>,
+    /// The Newton step that the Jacobian says is left to the exact root: (δv_go m/s, δλ̇ 1/s),
+    /// under the tolerances (the flown steering is the verified one, not this).
+    refinement: Vector6<f64>,
+    /// How far the last cycles' roots were from their warm guesses, for the next cycle's
+    /// first guess ([`Corrections`]).
+    corrections: Corrections,
     /// The miss against each tolerance: velocity |v_d − v_p| (m/s), constrained position (m),
     /// free-range condition (m/s).
     residual: (f64, f64, f64),
@@ -231,6 +237,8 @@ impl PegSolution {
         PegSolution {
             epoch_mass_kg: mass_kg,
             delta_v_to_go_m_s: (self.delta_v_to_go_m_s - flown_m_s).max(0.0),
+            // The next burn's flight leaves the path its own way.
+            corrections: Corrections::default(),
             ..self.clone()
         }
     }
@@ -252,6 +260,108 @@ impl PegSolution {
             .dot(&r.normalize())
             .clamp(-1.0, 1.0)
             .asin()
+    }
+}
+
+/// Cycles of correction history a first guess is extrapolated from.
+const CORRECTION_HISTORY: usize = 5;
+
+/// The corrections of the last solves on consecutive cycles: how far each cycle's root
+/// (refined by the last Newton step's prediction, [`PegSolution::refinement`]) was from its
+/// warm guess, in physical units (δv_go m/s, δλ̇ 1/s).
+///
+/// On the converged solution's path the warm guess is the root ([`super::path`]). A flight
+/// that leaves the path by the same unmodelled force every cycle (drag, an ambient-pressure
+/// loss, a rigid body's attitude lag) needs about the same correction every cycle, changing
+/// smoothly from cycle to cycle: on `seed-6dof` 0.03–0.1 m/s, changing by 10⁻⁴ m/s a cycle.
+/// Extrapolated by a least-squares quadratic in the cycle's time over the last five, the next
+/// correction is predicted to about 5·10⁻⁶ m/s, so the first trial of a cycle usually meets
+/// the tolerances and verifies convergence in one prediction; when it does not, the Newton
+/// step from there has a miss of that size to remove, which one step does.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Corrections {
+    /// Mission times of the solves, oldest first (s).
+    epochs_s: [f64; CORRECTION_HISTORY],
+    values: [Vector6<f64>; CORRECTION_HISTORY],
+    len: usize,
+}
+
+impl Default for Corrections {
+    fn default() -> Corrections {
+        Corrections {
+            epochs_s: [0.0; CORRECTION_HISTORY],
+            values: [Vector6::zeros(); CORRECTION_HISTORY],
+            len: 0,
+        }
+    }
+}
+
+impl Corrections {
+    /// Whether a solve at `t` continues the history at its own spacing: only corrections of
+    /// consecutive cycles, each over one cycle's deviation, are alike.
+    fn continued_by(&self, t: f64) -> bool {
+        let n = self.len;
+        match n {
+            0 => false,
+            1 => t > self.epochs_s[0],
+            _ => {
+                let h = self.epochs_s[n - 1] - self.epochs_s[n - 2];
+                ((t - self.epochs_s[n - 1]) - h).abs() <= 1e-9 * h.max(1.0)
+            }
+        }
+    }
+
+    /// The correction predicted for a solve at `t`: the least-squares polynomial of degree
+    /// min(2, n − 1) through the last n corrections, at `t`; zero without a history that `t`
+    /// continues.
+    fn predict(&self, t: f64) -> Vector6<f64> {
+        if !self.continued_by(t) {
+            return Vector6::zeros();
+        }
+        let n = self.len;
+        let degree = (n - 1).min(2);
+        let h = t - self.epochs_s[n - 1];
+        // Normal equations of the fit in τ = (epoch − t)/h; the value at τ = 0 is its first
+        // coefficient.
+        let mut normal = Matrix3::<f64>::identity();
+        for i in 0..=degree {
+            for j in 0..=degree {
+                normal[(i, j)] = (0..n)
+                    .map(|k| ((self.epochs_s[k] - t) / h).powi((i + j) as i32))
+                    .sum::<f64>();
+            }
+        }
+        let Some(inverse) = normal.try_inverse() else {
+            return Vector6::zeros();
+        };
+        (0..n)
+            .map(|k| {
+                let tau = (self.epochs_s[k] - t) / h;
+                let weight: f64 = (0..=degree)
+                    .map(|j| inverse[(0, j)] * tau.powi(j as i32))
+                    .sum();
+                self.values[k] * weight
+            })
+            .sum()
+    }
+
+    /// The history with the correction of a solve at `t` appended, the oldest dropped; a
+    /// fresh one if `t` does not continue it.
+    fn pushed(&self, t: f64, correction: Vector6<f64>) -> Corrections {
+        let mut next = if self.continued_by(t) || self.len == 0 {
+            *self
+        } else {
+            Corrections::default()
+        };
+        if next.len == CORRECTION_HISTORY {
+            next.epochs_s.copy_within(1.., 0);
+            next.values.copy_within(1.., 0);
+            next.len -= 1;
+        }
+        next.epochs_s[next.len] = t;
+        next.values[next.len] = correction;
+        next.len += 1;
+        next
     }
 }
 
@@ -434,13 +544,18 @@ fn warm_guess(
     state: &State,
     p: &PegSolution,
 ) -> (Vector3<f64>, Vector3<f64>) {
+    // The root the last solve's Jacobian says is within its tolerances of the flown steering
+    // (the same J/L: a change of L by the refinement moves it by far less than a step).
+    let v_go = p.velocity_to_go + p.refinement.fixed_rows::<3>(0);
+    let lambda_dot = p.lambda_dot + p.refinement.fixed_rows::<3>(3);
     let flown = plan.burns[0].exhaust_velocity_m_s * (p.epoch_mass_kg / state.m).ln();
-    let l = (p.delta_v_to_go_m_s - flown).max(0.0);
+    let refined_m_s = v_go.norm() - p.velocity_to_go.norm();
+    let l = (p.delta_v_to_go_m_s + refined_m_s - flown).max(0.0);
     let ints = plan.schedule(l).thrust_integrals();
     let t_lambda = if ints.l > 0.0 { ints.j / ints.l } else { 0.0 };
-    let primer = p.lambda + p.lambda_dot * (t + t_lambda - p.epoch_s - p.t_lambda_s);
+    let primer = v_go.normalize() + lambda_dot * (t + t_lambda - p.epoch_s - p.t_lambda_s);
     let norm = primer.norm();
-    (l * primer / norm, p.lambda_dot / norm)
+    (l * primer / norm, lambda_dot / norm)
 }
 
 /// The first v_go of a cycle from nothing: the velocity to the target's at the current place
@@ -464,10 +579,12 @@ fn cold_guess(
 
 /// Solves one guidance cycle at mission time `t` and `state` by Newton's method on the six
 /// conditions (module documentation). `previous`, the last cycle's solution (in this stage or
-/// handed over by the previous one), gives the warm start and the Jacobian; without it, or if
-/// the warm start does not converge, cold starts are tried in turn
-/// (`COLD_GRAVITY_FRACTIONS`). The result is the first converged solution, or the attempt
-/// with the smallest miss, marked unconverged; `predictions` counts every attempt's.
+/// handed over by the previous one), gives the warm start, the Jacobian and the corrections of
+/// the last cycles, from which the first guess is the warm guess plus the correction predicted
+/// for this cycle ([`Corrections`]); without it, or if the warm start does not converge, cold
+/// starts are tried in turn (`COLD_GRAVITY_FRACTIONS`). The result is the first converged
+/// solution, or the attempt with the smallest miss, marked unconverged; `predictions` counts
+/// every attempt's.
 pub fn solve(
     body: &Body,
     target: &CutoffTarget,
@@ -479,17 +596,42 @@ pub fn solve(
 ) -> PegSolution {
     let mut predictions = 0;
     let mut best: Option<PegSolution> = None;
-    let warm = previous.map(|p| (warm_guess(plan, t, state, p), Some(p.jacobian)));
+    let base = previous.map(|p| warm_guess(plan, t, state, p));
+    let warm = previous.zip(base).map(|(p, (v_go, lambda_dot))| {
+        let c = p.corrections.predict(t);
+        (
+            (
+                v_go + c.fixed_rows::<3>(0),
+                lambda_dot + c.fixed_rows::<3>(3),
+            ),
+            Some(p.jacobian),
+        )
+    });
     let cold = COLD_GRAVITY_FRACTIONS
         .iter()
         .map(|&f| (cold_guess(body, target, plan, state, f), None));
-    for ((v_go, lambda_dot), jacobian) in warm.into_iter().chain(cold) {
-        let attempt = newton(
+    for (k, ((v_go, lambda_dot), jacobian)) in warm.into_iter().chain(cold).enumerate() {
+        let mut attempt = newton(
             body, target, plan, free_range, t, state, v_go, lambda_dot, jacobian,
         );
         predictions += attempt.predictions;
         let better = best.as_ref().is_none_or(|b| attempt.miss_m_s < b.miss_m_s);
         let converged = attempt.converged;
+        if converged
+            && k == 0
+            && let (Some(p), Some((v_go, lambda_dot))) = (previous, base)
+        {
+            // The root's distance from the warm guess (not from the first guess): this
+            // cycle's correction.
+            let r = attempt.refinement;
+            let correction = Vector6::from_iterator(
+                (attempt.velocity_to_go + r.fixed_rows::<3>(0) - v_go)
+                    .iter()
+                    .chain((attempt.lambda_dot + r.fixed_rows::<3>(3) - lambda_dot).iter())
+                    .copied(),
+            );
+            attempt.corrections = p.corrections.pushed(t, correction);
+        }
         if converged || better {
             best = Some(attempt);
         }
@@ -574,6 +716,17 @@ fn newton(
         x += step;
         trial = next;
     }
+    // What the Jacobian says is left to the root (none of an unconverged iterate).
+    let mut refinement = Vector6::zeros();
+    if trial.converged
+        && let Some(d) = jacobian.lu().solve(&(-trial.miss))
+        && d.iter().all(|v| v.is_finite())
+    {
+        refinement = d;
+        refinement
+            .fixed_rows_mut::<3>(3)
+            .unscale_mut(cycle.rate_scale_m);
+    }
     PegSolution {
         epoch_s: t,
         epoch_mass_kg: state.m,
@@ -589,6 +742,8 @@ fn newton(
         predictions: cycle.predictions,
         miss_m_s: size(&trial.miss),
         jacobian,
+        refinement,
+        corrections: Corrections::default(),
         residual: trial.residual,
     }
 }
