@@ -393,7 +393,14 @@ impl Peg {
         if let (Some(flown), Some(p)) = (self.carried_flown_m_s.take(), &self.solution) {
             self.solution = Some(p.rebased(flown, state.m));
         }
-        let previous = self.solution.clone();
+        let mut previous = self.solution.clone();
+        // The corrections of the last cycles go on only from a solve on the cycle before (not
+        // across a kept or an unconverged cycle).
+        if let Some(p) = &mut previous
+            && p.epoch_s != self.last_cycle_s
+        {
+            p.forget_corrections();
+        }
         let mut solution = solver::solve(
             ctx.body,
             &target,
@@ -425,6 +432,8 @@ impl Peg {
             && let Some(abort) = self.settings.abort_to_orbit
         {
             solution = self.abort_to_orbit(&abort, &plan, t, state, ctx, solution);
+            // Its correction is from a solution to another orbit, not the flight's.
+            solution.forget_corrections();
             retargeted = true;
         }
         if !solution.feasible && !self.said_out_of_reach {

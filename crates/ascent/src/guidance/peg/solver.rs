@@ -217,9 +217,10 @@ pub struct PegSolution {
     pub miss_m_s: f64,
     /// Jacobian of the miss in the scaled unknowns, for the next cycle's Newton steps.
     jacobian: Matrix6<f64>,
-    /// The Newton step that the Jacobian says is left to the exact root: (δv_go m/s, δλ̇ 1/s),
-    /// under the tolerances (the flown steering is the verified one, not this).
-    refinement: Vector6<f64>,
+    /// The miss of the six conditions at this solution, in the scaled unknowns, and the scale
+    /// of λ̇ in them (m): what [`PegSolution::refinement`] removes.
+    miss: Vector6<f64>,
+    rate_scale_m: f64,
     /// How far the last cycles' roots were from their warm guesses, for the next cycle's
     /// first guess ([`Corrections`]).
     corrections: Corrections,
@@ -241,6 +242,28 @@ impl PegSolution {
             corrections: Corrections::default(),
             ..self.clone()
         }
+    }
+
+    /// The same steering with no corrections of earlier cycles to go on: the next solve is not
+    /// the next cycle's (a kept cycle, an unconverged one, a re-targeting in between).
+    pub(super) fn forget_corrections(&mut self) {
+        self.corrections.forget();
+    }
+
+    /// The Newton step the Jacobian says is left from this converged steering to the exact
+    /// root, (δv_go m/s, δλ̇ 1/s): within the tolerances, so never flown (the flown steering
+    /// is the verified one), but the root the next cycle's warm start and correction are
+    /// taken from, free of where in the tolerance this solve stopped. Zero if it did not
+    /// converge.
+    fn refinement(&self) -> Vector6<f64> {
+        let step = self
+            .jacobian
+            .lu()
+            .solve(&(-self.miss))
+            .filter(|d| self.converged && d.iter().all(|v| v.is_finite()));
+        let mut step = step.unwrap_or_else(Vector6::zeros);
+        step.fixed_rows_mut::<3>(3).unscale_mut(self.rate_scale_m);
+        step
     }
 
     /// The miss of the three convergence tests at this solution: the velocity miss (m/s), the
@@ -266,9 +289,10 @@ impl PegSolution {
 /// Cycles of correction history a first guess is extrapolated from.
 const CORRECTION_HISTORY: usize = 5;
 
-/// The corrections of the last solves on consecutive cycles: how far each cycle's root
-/// (refined by the last Newton step's prediction, [`PegSolution::refinement`]) was from its
-/// warm guess, in physical units (δv_go m/s, δλ̇ 1/s).
+/// The corrections of the last solves on consecutive cycles: how far each cycle's root was
+/// from its warm guess, in physical units (δv_go m/s, δλ̇ 1/s), both refined to the exact
+/// root by their solve's last Jacobian ([`PegSolution::refinement`], taken by the next solve,
+/// and only when it follows on the next cycle: a solve after a gap costs nothing more).
 ///
 /// On the converged solution's path the warm guess is the root ([`super::path`]). A flight
 /// that leaves the path by the same unmodelled force every cycle (drag, an ambient-pressure
@@ -280,7 +304,10 @@ const CORRECTION_HISTORY: usize = 5;
 /// step from there has a miss of that size to remove, which one step does.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Corrections {
-    /// Mission times of the solves, oldest first (s).
+    /// Mission time of the solve the history goes on from (s); NaN: none (no solve, or one
+    /// that the next solve does not follow on the next cycle).
+    anchor_s: f64,
+    /// Mission times of the corrections, oldest first (s).
     epochs_s: [f64; CORRECTION_HISTORY],
     values: [Vector6<f64>; CORRECTION_HISTORY],
     len: usize,
@@ -289,6 +316,7 @@ struct Corrections {
 impl Default for Corrections {
     fn default() -> Corrections {
         Corrections {
+            anchor_s: f64::NAN,
             epochs_s: [0.0; CORRECTION_HISTORY],
             values: [Vector6::zeros(); CORRECTION_HISTORY],
             len: 0,
@@ -297,32 +325,60 @@ impl Default for Corrections {
 }
 
 impl Corrections {
-    /// Whether a solve at `t` continues the history at its own spacing: only corrections of
-    /// consecutive cycles, each over one cycle's deviation, are alike.
-    fn continued_by(&self, t: f64) -> bool {
-        let n = self.len;
-        match n {
-            0 => false,
-            1 => t > self.epochs_s[0],
-            _ => {
-                let h = self.epochs_s[n - 1] - self.epochs_s[n - 2];
-                ((t - self.epochs_s[n - 1]) - h).abs() <= 1e-9 * h.max(1.0)
-            }
+    /// A history that starts at a solve at `t`, with no correction yet: its own correction is
+    /// from a warm guess that was not refined, or it had none.
+    fn anchored(t: f64) -> Corrections {
+        Corrections {
+            anchor_s: t,
+            ..Corrections::default()
         }
+    }
+
+    /// Whether the next solve follows on from the anchor.
+    fn is_anchored(&self) -> bool {
+        self.anchor_s.is_finite()
+    }
+
+    fn forget(&mut self) {
+        self.anchor_s = f64::NAN;
+        self.len = 0;
+    }
+
+    /// The history with the latest correction, if it is the anchor's, moved by `by`.
+    fn with_anchor_refined(&self, by: &Vector6<f64>) -> Corrections {
+        let mut moved = *self;
+        if moved.len > 0 && moved.epochs_s[moved.len - 1] == moved.anchor_s {
+            moved.values[moved.len - 1] += by;
+        }
+        moved
+    }
+
+    /// Whether a solve at `t` goes on at the history's own spacing: only corrections of
+    /// consecutive cycles, each over one cycle's deviation, are alike.
+    fn spaced_for(&self, t: f64) -> bool {
+        let n = self.len;
+        if n == 0 || t <= self.epochs_s[n - 1] {
+            return false;
+        }
+        if n == 1 {
+            return true;
+        }
+        let h = self.epochs_s[n - 1] - self.epochs_s[n - 2];
+        ((t - self.epochs_s[n - 1]) - h).abs() <= 1e-9 * h.max(1.0)
     }
 
     /// The correction predicted for a solve at `t`: the least-squares polynomial of degree
     /// min(2, n − 1) through the last n corrections, at `t`; zero without a history that `t`
-    /// continues.
+    /// goes on.
     fn predict(&self, t: f64) -> Vector6<f64> {
-        if !self.continued_by(t) {
+        if !self.is_anchored() || !self.spaced_for(t) {
             return Vector6::zeros();
         }
         let n = self.len;
         let degree = (n - 1).min(2);
         let h = t - self.epochs_s[n - 1];
         // Normal equations of the fit in τ = (epoch − t)/h; the value at τ = 0 is its first
-        // coefficient.
+        // coefficient (the identity's rows beyond the degree keep them invertible).
         let mut normal = Matrix3::<f64>::identity();
         for i in 0..=degree {
             for j in 0..=degree {
@@ -345,10 +401,10 @@ impl Corrections {
             .sum()
     }
 
-    /// The history with the correction of a solve at `t` appended, the oldest dropped; a
-    /// fresh one if `t` does not continue it.
+    /// The history with the correction of a solve at `t` appended (the oldest dropped) and
+    /// anchored there; a fresh one if `t` does not keep its spacing.
     fn pushed(&self, t: f64, correction: Vector6<f64>) -> Corrections {
-        let mut next = if self.continued_by(t) || self.len == 0 {
+        let mut next = if self.len == 0 || self.spaced_for(t) {
             *self
         } else {
             Corrections::default()
@@ -361,6 +417,7 @@ impl Corrections {
         next.epochs_s[next.len] = t;
         next.values[next.len] = correction;
         next.len += 1;
+        next.anchor_s = t;
         next
     }
 }
@@ -536,18 +593,20 @@ fn size(miss: &Vector6<f64>) -> f64 {
 }
 
 /// The first v_go and λ̇ of a cycle from the last cycle: the same steering function of time
-/// (which the flight has been following), re-expressed about this cycle's J/L, with the Δv to
-/// go less the thrust Δv flown since, v_e ln(m_then / m_now).
+/// (which the flight has been following), moved by `refinement` ([`PegSolution::refinement`];
+/// zero: the flown steering), re-expressed about this cycle's J/L, with the Δv to go less the
+/// thrust Δv flown since, v_e ln(m_then / m_now).
 fn warm_guess(
     plan: &BurnPlan,
     t: f64,
     state: &State,
     p: &PegSolution,
+    refinement: &Vector6<f64>,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    // The root the last solve's Jacobian says is within its tolerances of the flown steering
-    // (the same J/L: a change of L by the refinement moves it by far less than a step).
-    let v_go = p.velocity_to_go + p.refinement.fixed_rows::<3>(0);
-    let lambda_dot = p.lambda_dot + p.refinement.fixed_rows::<3>(3);
+    // From the root `refinement` (of the same J/L: a change of L by a refinement within the
+    // tolerances moves J/L by far less than a step) away from the flown steering.
+    let v_go = p.velocity_to_go + refinement.fixed_rows::<3>(0);
+    let lambda_dot = p.lambda_dot + refinement.fixed_rows::<3>(3);
     let flown = plan.burns[0].exhaust_velocity_m_s * (p.epoch_mass_kg / state.m).ln();
     let refined_m_s = v_go.norm() - p.velocity_to_go.norm();
     let l = (p.delta_v_to_go_m_s + refined_m_s - flown).max(0.0);
@@ -596,15 +655,24 @@ pub fn solve(
 ) -> PegSolution {
     let mut predictions = 0;
     let mut best: Option<PegSolution> = None;
-    let base = previous.map(|p| warm_guess(plan, t, state, p));
+    // Following on from the last cycle's solve: its root and its correction refined, the
+    // warm guess from the root.
+    let (refinement, history) = match previous {
+        Some(p) if p.corrections.is_anchored() => {
+            let r = p.refinement();
+            (r, Some(p.corrections.with_anchor_refined(&r)))
+        }
+        _ => (Vector6::zeros(), None),
+    };
+    let base = previous.map(|p| warm_guess(plan, t, state, p, &refinement));
     let warm = previous.zip(base).map(|(p, (v_go, lambda_dot))| {
-        let c = p.corrections.predict(t);
+        let c = history.map_or_else(Vector6::zeros, |h| h.predict(t));
         (
             (
                 v_go + c.fixed_rows::<3>(0),
                 lambda_dot + c.fixed_rows::<3>(3),
             ),
-            Some(p.jacobian),
+            Some((p.jacobian, t - p.epoch_s > STALE_AFTER * p.time_to_go_s)),
         )
     });
     let cold = COLD_GRAVITY_FRACTIONS
@@ -617,20 +685,21 @@ pub fn solve(
         predictions += attempt.predictions;
         let better = best.as_ref().is_none_or(|b| attempt.miss_m_s < b.miss_m_s);
         let converged = attempt.converged;
-        if converged
-            && k == 0
-            && let (Some(p), Some((v_go, lambda_dot))) = (previous, base)
-        {
-            // The root's distance from the warm guess (not from the first guess): this
-            // cycle's correction.
-            let r = attempt.refinement;
-            let correction = Vector6::from_iterator(
-                (attempt.velocity_to_go + r.fixed_rows::<3>(0) - v_go)
-                    .iter()
-                    .chain((attempt.lambda_dot + r.fixed_rows::<3>(3) - lambda_dot).iter())
-                    .copied(),
-            );
-            attempt.corrections = p.corrections.pushed(t, correction);
+        if converged {
+            attempt.corrections = match (k, history, base) {
+                // The root's distance from the refined warm guess (not from the first guess):
+                // this cycle's correction.
+                (0, Some(h), Some((v_go, lambda_dot))) => {
+                    let correction = Vector6::from_iterator(
+                        (attempt.velocity_to_go - v_go)
+                            .iter()
+                            .chain((attempt.lambda_dot - lambda_dot).iter())
+                            .copied(),
+                    );
+                    h.pushed(t, correction)
+                }
+                _ => Corrections::anchored(t),
+            };
         }
         if converged || better {
             best = Some(attempt);
@@ -644,8 +713,15 @@ pub fn solve(
     solution
 }
 
+/// The part of its time to go after which a solution's Jacobian is stale: the miss's
+/// sensitivities scale with the time to go, and a Newton step with a Jacobian from a solve a
+/// quarter of the time to go ago overshoots (on `seed-peg`, the refresh once t_go has halved
+/// after cycles that kept the solution: one prediction more, then a fresh Jacobian anyway).
+const STALE_AFTER: f64 = 0.25;
+
 /// Newton's method on the six conditions from one first guess; `jacobian`, a carried one
-/// (Broyden-updated from the last cycle), or `None` for a fresh finite-difference one.
+/// (Broyden-updated from the last cycle) and whether it is stale (`STALE_AFTER`: replaced by a
+/// fresh one if a step is needed), or `None` for a fresh finite-difference one.
 #[allow(clippy::too_many_arguments)]
 fn newton(
     body: &Body,
@@ -656,7 +732,7 @@ fn newton(
     state: &State,
     v_go: Vector3<f64>,
     lambda_dot: Vector3<f64>,
-    jacobian: Option<Matrix6<f64>>,
+    jacobian: Option<(Matrix6<f64>, bool)>,
 ) -> PegSolution {
     let schedule = plan.schedule(v_go.norm());
     let ints = schedule.thrust_integrals();
@@ -674,8 +750,11 @@ fn newton(
     let mut trial = cycle.trial(&x);
     let mut fresh = jacobian.is_none();
     let mut jacobian = match jacobian {
-        Some(j) => j,
-        None => cycle.jacobian(&x, &trial.miss),
+        Some((j, stale)) if !stale || trial.converged => j,
+        _ => {
+            fresh = true;
+            cycle.jacobian(&x, &trial.miss)
+        }
     };
     for _ in 0..MAX_ITERATIONS {
         if trial.converged || !size(&trial.miss).is_finite() {
@@ -716,17 +795,6 @@ fn newton(
         x += step;
         trial = next;
     }
-    // What the Jacobian says is left to the root (none of an unconverged iterate).
-    let mut refinement = Vector6::zeros();
-    if trial.converged
-        && let Some(d) = jacobian.lu().solve(&(-trial.miss))
-        && d.iter().all(|v| v.is_finite())
-    {
-        refinement = d;
-        refinement
-            .fixed_rows_mut::<3>(3)
-            .unscale_mut(cycle.rate_scale_m);
-    }
     PegSolution {
         epoch_s: t,
         epoch_mass_kg: state.m,
@@ -742,7 +810,8 @@ fn newton(
         predictions: cycle.predictions,
         miss_m_s: size(&trial.miss),
         jacobian,
-        refinement,
+        miss: trial.miss,
+        rate_scale_m: cycle.rate_scale_m,
         corrections: Corrections::default(),
         residual: trial.residual,
     }
