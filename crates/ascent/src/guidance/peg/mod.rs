@@ -23,7 +23,9 @@
 //!   tolerances together with the solution's own miss), solving again would pose the same
 //!   problem, so the cycle keeps the solution and predicts nothing. It solves instead when the
 //!   flight is off the path (drag, an ambient-pressure loss, a vehicle guidance does not know,
-//!   a rigid body's attitude lag: such flights solve every cycle, as they always did), when
+//!   a rigid body's attitude lag: such flights solve every cycle, each solve starting from the
+//!   last root plus the correction the last cycles needed, extrapolated, so that its first
+//!   prediction usually verifies it: [`solver`]), when
 //!   the plan's stage has changed (an engine out), on the first cycle of a stage, after a
 //!   re-targeting, under UPFG's free-range rule (a condition of the steering's expression at
 //!   the epoch, not of the path), and on a schedule that keeps the end as exact as a solve

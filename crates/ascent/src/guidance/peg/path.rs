@@ -25,7 +25,8 @@
 //! cycle's tolerances: the kept solution is then a converged solution from the current state,
 //! so the invariant "only a converged solution is flown" holds. A flight whose truth differs
 //! from the model (drag, an ambient-pressure loss, a vehicle guidance does not know, a rigid
-//! body's attitude lag) leaves the path by far more in one cycle and is solved every cycle.
+//! body's attitude lag) leaves the path by far more in one cycle and is solved every cycle
+//! (from a first guess that extrapolates the last cycles' corrections: [`super::solver`]).
 //! When a cycle must solve whatever the path says (a stage's first cycle, the refresh schedule,
 //! UPFG's rule) is the law's decision ([`super::Peg`]).
 

@@ -35,8 +35,11 @@
 //!   the miss shrinks by less than the correction) and not at all from a cold start on the pad.
 //!   Here the six conditions are solved to tolerance every cycle by Newton's method: a
 //!   finite-difference Jacobian on a cold start, Broyden updates after, carried from cycle to
-//!   cycle. Warm-started, one prediction per cycle usually suffices, and a cycle on the
-//!   converged solution's path solves nothing ([`super::path`]).
+//!   cycle. A cycle on the converged solution's path solves nothing ([`super::path`]); off
+//!   it, the first guess is the last root re-expressed plus the correction the last cycles
+//!   needed, extrapolated (`Corrections`), so that the first prediction usually meets the
+//!   tolerances and verifies the solution (1.45 predictions a solve on `seed-6dof`, whose
+//!   attitude lag and drag move it off the path by 0.03–0.1 m/s every cycle).
 //! - **Free range by transversality** (the default). UPFG closes the free downrange
 //!   component of r_go by asking λ̇ ⊥ λ, a convenient choice. The optimality condition of a
 //!   free insertion point is instead transversality (Bryson & Ho, *Applied Optimal Control*,
@@ -290,9 +293,11 @@ impl PegSolution {
 const CORRECTION_HISTORY: usize = 5;
 
 /// The corrections of the last solves on consecutive cycles: how far each cycle's root was
-/// from its warm guess, in physical units (δv_go m/s, δλ̇ 1/s), both refined to the exact
-/// root by their solve's last Jacobian ([`PegSolution::refinement`], taken by the next solve,
-/// and only when it follows on the next cycle: a solve after a gap costs nothing more).
+/// from its warm guess, in physical units (δv_go m/s, δλ̇ 1/s). Both the root and the last
+/// root the warm guess is re-expressed from are refined to the exact root by their solve's
+/// last Jacobian ([`PegSolution::refinement`], taken by the next solve and only when it
+/// follows on the next cycle: a solve after a gap costs nothing more), so that where in the
+/// tolerances each solve stopped does not enter the extrapolation.
 ///
 /// On the converged solution's path the warm guess is the root ([`super::path`]). A flight
 /// that leaves the path by the same unmodelled force every cycle (drag, an ambient-pressure
@@ -640,7 +645,7 @@ fn cold_guess(
 /// conditions (module documentation). `previous`, the last cycle's solution (in this stage or
 /// handed over by the previous one), gives the warm start, the Jacobian and the corrections of
 /// the last cycles, from which the first guess is the warm guess plus the correction predicted
-/// for this cycle ([`Corrections`]); without it, or if the warm start does not converge, cold
+/// for this cycle (`Corrections`); without it, or if the warm start does not converge, cold
 /// starts are tried in turn (`COLD_GRAVITY_FRACTIONS`). The result is the first converged
 /// solution, or the attempt with the smallest miss, marked unconverged; `predictions` counts
 /// every attempt's.
