@@ -40,29 +40,67 @@ impl MarsGlenn {
     };
 }
 
-impl Atmosphere for MarsGlenn {
-    fn air(&self, altitude_m: f64) -> AirState {
-        let h = altitude_m;
+impl MarsGlenn {
+    /// Temperature T + 273.1 (K, the seed's conversion) at `h` (m).
+    #[inline]
+    fn temperature_k(h: f64) -> f64 {
         let celsius = if h < BRANCH_ALTITUDE_M {
             -31.0 - 0.000998 * h
         } else {
             -23.4 - 0.00222 * h
         }
         .max(-273.1);
-        let kpa = 0.699 * (-0.00009 * h).exp();
-        let temperature_k = celsius + 273.1;
-        let vacuum = self.vacuum_above_m.is_some_and(|top| h >= top);
-        let density = if vacuum || temperature_k <= 0.0 {
+        celsius + 273.1
+    }
+
+    /// Pressure p = 0.699 exp(−0.00009 h) (kPa) at `h` (m).
+    #[inline]
+    fn pressure_kpa(h: f64) -> f64 {
+        0.699 * (-0.00009 * h).exp()
+    }
+
+    /// Whether `h` (m) is at or above the vacuum cut.
+    #[inline]
+    fn is_vacuum(&self, h: f64) -> bool {
+        self.vacuum_above_m.is_some_and(|top| h >= top)
+    }
+
+    /// ρ = p / (0.1921 T), 0 in the vacuum or at T ≤ 0 (kg/m³).
+    #[inline]
+    fn density_of(vacuum: bool, kpa: f64, temperature_k: f64) -> f64 {
+        if vacuum || temperature_k <= 0.0 {
             0.0
         } else {
             kpa / (0.1921 * temperature_k)
-        };
+        }
+    }
+}
+
+impl Atmosphere for MarsGlenn {
+    fn air(&self, altitude_m: f64) -> AirState {
+        let h = altitude_m;
+        let temperature_k = Self::temperature_k(h);
+        let vacuum = self.is_vacuum(h);
+        // In the vacuum the pressure is not read.
+        let kpa = if vacuum { 0.0 } else { Self::pressure_kpa(h) };
+        let density = Self::density_of(vacuum, kpa, temperature_k);
         AirState {
             temperature_k,
             pressure_pa: if vacuum { 0.0 } else { kpa * 1e3 },
             density_kg_m3: density,
             speed_of_sound_m_s: (MARS_GAMMA * MARS_GAS_CONSTANT * temperature_k.max(0.0)).sqrt(),
         }
+    }
+
+    /// The density alone, the same number as [`MarsGlenn::air`]'s: above the vacuum cut
+    /// (most of an ascent's steps, whose dynamic pressure the flight tracks) without the
+    /// exponential.
+    fn density_kg_m3(&self, altitude_m: f64) -> f64 {
+        let h = altitude_m;
+        if self.is_vacuum(h) {
+            return 0.0;
+        }
+        Self::density_of(false, Self::pressure_kpa(h), Self::temperature_k(h))
     }
 
     /// The branch switch at 7 km, the temperature clamp and the vacuum cut, those that lie
@@ -81,6 +119,36 @@ impl Atmosphere for MarsGlenn {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_density_alone_is_the_airs_to_the_bit() {
+        // Through the branch switch, the vacuum cut (with and without one) and the clamp: the
+        // shortcut density is the full air state's, bit for bit, and 0 from the cut up.
+        let no_cut = MarsGlenn {
+            vacuum_above_m: None,
+        };
+        let mut h = -500.0;
+        while h < 120e3 {
+            for model in [MarsGlenn::SEED, no_cut] {
+                let full = model.air(h).density_kg_m3;
+                assert_eq!(model.density_kg_m3(h).to_bits(), full.to_bits(), "{h} m");
+            }
+            h += 137.3;
+        }
+        for h in [7000.0, 100e3, CLAMP_ALTITUDE_M, 1e6] {
+            for model in [MarsGlenn::SEED, no_cut] {
+                let full = model.air(h).density_kg_m3;
+                assert_eq!(model.density_kg_m3(h).to_bits(), full.to_bits(), "{h} m");
+            }
+        }
+        assert_eq!(MarsGlenn::SEED.density_kg_m3(100e3), 0.0);
+        assert!(MarsGlenn::SEED.density_kg_m3(99_999.0) > 0.0);
+        // The scenario's model dispatches to the same number.
+        let model = super::super::AtmosphereModel::MarsGlenn(MarsGlenn::SEED);
+        for h in [0.0, 6999.0, 50e3, 100e3] {
+            assert_eq!(model.density_kg_m3(h), MarsGlenn::SEED.air(h).density_kg_m3);
+        }
+    }
 
     #[test]
     fn glenn_surface_values_follow_the_equations() {

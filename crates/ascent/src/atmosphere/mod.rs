@@ -139,6 +139,18 @@ impl Atmosphere for AtmosphereModel {
         }
     }
 
+    /// The model's own density (which may skip what the rest of the air needs).
+    #[inline]
+    fn density_kg_m3(&self, altitude_m: f64) -> f64 {
+        match self {
+            AtmosphereModel::Vacuum => 0.0,
+            AtmosphereModel::MarsGlenn(m) => m.density_kg_m3(altitude_m),
+            AtmosphereModel::Exponential(m) => m.density_kg_m3(altitude_m),
+            AtmosphereModel::Table(m) => m.density_kg_m3(altitude_m),
+            AtmosphereModel::Us76 => Us76.density_kg_m3(altitude_m),
+        }
+    }
+
     fn discontinuities_m(&self) -> Vec<f64> {
         self.model().discontinuities_m()
     }
