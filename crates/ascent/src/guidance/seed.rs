@@ -184,7 +184,41 @@ enum Stage2Mode {
 pub struct SeedExplicit {
     terminal_freeze_s: f64,
     mode: Stage2Mode,
+    /// The figures fixed for the stage, latched by `start` (see [`StageFigures`]).
+    fixed: Option<StageFigures>,
     notes: Vec<String>,
+}
+
+/// What the law needs of the body, the target and the engine, the same at every evaluation of
+/// a stage: the target speed v_des = √(μ / r_des), the surface gravity μ / R² and 1 / v_e.
+/// `start` latches them (a square root and three divisions fewer per evaluation, one of them
+/// on the chain each evaluation waits on: q = Du / v_e is Du · (1 / v_e)). An engine-out
+/// changes only the engine count, so only the thrust, which every evaluation reads from the
+/// stage: nothing latched goes stale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct StageFigures {
+    speed_m_s: f64,
+    surface_gravity_m_s2: f64,
+    per_exhaust_velocity_s_m: f64,
+}
+
+impl StageFigures {
+    fn of(ctx: &FlightContext) -> StageFigures {
+        StageFigures {
+            speed_m_s: ctx.target.speed_m_s(ctx.body),
+            surface_gravity_m_s2: ctx.body.surface_gravity_m_s2(),
+            per_exhaust_velocity_s_m: 1.0 / ctx.stage().exhaust_velocity_m_s(),
+        }
+    }
+}
+
+/// The burn's part of the law at one state: v_e, q = Du / v_e, p = 1 − e^(−q) and the
+/// time-to-go Dt = p (τ − t), all that the time-to-go event needs.
+struct Burn {
+    ve: f64,
+    q: f64,
+    p: f64,
+    dt: f64,
 }
 
 impl SeedExplicit {
@@ -192,6 +226,7 @@ impl SeedExplicit {
         SeedExplicit {
             terminal_freeze_s,
             mode: Stage2Mode::Explicit,
+            fixed: None,
             notes: Vec::new(),
         }
     }
@@ -201,26 +236,47 @@ impl SeedExplicit {
         self.terms_at(&Vertical::of(state), state, ctx)
     }
 
-    /// The law's terms with the state's vertical already computed (the steering reuses it).
-    #[inline]
-    fn terms_at(&self, vertical: &Vertical, state: &State, ctx: &FlightContext) -> ExplicitTerms {
-        let body = ctx.body;
+    /// The stage's fixed figures: latched by `start`, else (a law evaluated before it)
+    /// computed.
+    #[inline(always)]
+    fn fixed(&self, ctx: &FlightContext) -> StageFigures {
+        self.fixed.unwrap_or_else(|| StageFigures::of(ctx))
+    }
+
+    /// The burn's terms at a state whose vertical is computed.
+    #[inline(always)]
+    fn burn(&self, vertical: &Vertical, state: &State, ctx: &FlightContext) -> Burn {
         let stage = ctx.stage();
         let ve = stage.exhaust_velocity_m_s();
-        let (w, u) = (vertical.w, vertical.u);
+        let tau_minus_t = ve * state.m / stage.thrust_n();
+        let fixed = self.fixed(ctx);
+        let du = fixed.speed_m_s - vertical.u;
+        let q = du * fixed.per_exhaust_velocity_s_m;
+        let p = 1.0 - (-q).exp();
+        Burn {
+            ve,
+            q,
+            p,
+            dt: p * tau_minus_t,
+        }
+    }
+
+    /// The time-to-go Dt at a state (the law's event functions), without the steering.
+    fn time_to_go_s(&self, state: &State, ctx: &FlightContext) -> f64 {
+        self.burn(&Vertical::of(state), state, ctx).dt
+    }
+
+    /// The law's terms with the state's vertical already computed (the steering reuses it).
+    #[inline(always)]
+    fn terms_at(&self, vertical: &Vertical, state: &State, ctx: &FlightContext) -> ExplicitTerms {
+        let Burn { ve, q, p, dt } = self.burn(vertical, state, ctx);
+        let w = vertical.w;
         // Altitude as the target measures it, above the equatorial radius (on the seed's
         // sphere the height above the surface); the geodetic height would aim an inclined
         // ascent on an oblate body below the target radius.
-        let alt = vertical.r_m - body.equatorial_radius_m;
-        let alt_des = ctx.target.altitude_m;
-        let v_des = ctx.target.speed_m_s(body);
-        let tau_minus_t = ve * state.m / stage.thrust_n();
-        let du = v_des - u;
+        let alt = vertical.r_m - ctx.body.equatorial_radius_m;
         let dw = -w;
-        let dr = alt_des - alt;
-        let q = du / ve;
-        let p = 1.0 - (-q).exp();
-        let dt = p * tau_minus_t;
+        let dr = ctx.target.altitude_m - alt;
         // Within a mode the law stays smooth: the switch to C = 0 happens at the freeze event,
         // not inside a step.
         let c = match self.mode {
@@ -229,7 +285,7 @@ impl SeedExplicit {
         };
         // p1 = v_e Dt / (τ − t) = v_e p.
         let p1 = ve * p;
-        let g = -body.surface_gravity_m_s2();
+        let g = -self.fixed(ctx).surface_gravity_m_s2;
         // With C = 0 the Dr/Dt term is absent, so a vanishing Dt never divides here.
         let gain = if c == 0.0 {
             0.0
@@ -286,10 +342,11 @@ impl Guidance for SeedExplicit {
     }
 
     fn start(&mut self, t: f64, state: &State, ctx: &FlightContext) -> Transition {
+        self.fixed = Some(StageFigures::of(ctx));
         if ctx.energy_past_target_j_kg(state) >= 0.0 {
             return Transition::Cutoff;
         }
-        let time_to_go = self.terms(state, ctx).time_to_go_s;
+        let time_to_go = self.time_to_go_s(state, ctx);
         if t == ctx.ignition_time_s && time_to_go < 0.0 {
             // Dt = p (τ − t) with p = 1 − e^(−Du/v_e) is negative when the horizontal
             // speed is already past the target's: the law would thrust backwards, and cutting
@@ -316,18 +373,19 @@ impl Guidance for SeedExplicit {
     fn steer(&self, _t: f64, state: &State, ctx: &FlightContext) -> Steering {
         // cos χ · horizontal + sin χ · vertical with χ = atan2(p2, p1), written without the
         // trigonometry: (p1 · horizontal + p2 · vertical) / |(p1, p2)|.
-        // The horizontal is n × r̂ / |n × r̂| (n the launch plane's normal), and both unit
-        // vectors' scales fold into two coefficients.
+        // The horizontal ĥ = n × r̂ / |n × r̂| (n the launch plane's normal) depends on the
+        // position alone, so it is ready before the law's terms are (off the chain of square
+        // roots, divisions and the exponential that each evaluation waits on); after p2 the
+        // chain is one square root, one division and a scaling.
         let vertical = Vertical::of(state);
-        let terms = self.terms_at(&vertical, state, ctx);
         let across = ctx.launch.plane_normal().cross(&vertical.r_hat);
-        let across_norm = across.norm();
+        let horizontal = across * (1.0 / across.norm());
+        let terms = self.terms_at(&vertical, state, ctx);
         let norm = (terms.p1 * terms.p1 + terms.p2 * terms.p2).sqrt();
         let direction = if norm > 0.0 {
-            let k = 1.0 / norm;
-            (terms.p1 * k / across_norm) * across + (terms.p2 * k) * vertical.r_hat
+            (terms.p1 * horizontal + terms.p2 * vertical.r_hat) * (1.0 / norm)
         } else {
-            across / across_norm // atan2(0, 0) = 0: along the horizontal
+            horizontal // atan2(0, 0) = 0: along the horizontal
         };
         Steering::full_thrust(direction)
     }
@@ -345,10 +403,8 @@ impl Guidance for SeedExplicit {
     fn event_value(&self, i: usize, _t: f64, state: &State, ctx: &FlightContext) -> f64 {
         match (self.mode, i) {
             (_, 0) => ctx.energy_past_target_j_kg(state),
-            (Stage2Mode::Explicit, _) => {
-                self.terms(state, ctx).time_to_go_s - self.terminal_freeze_s
-            }
-            (Stage2Mode::Terminal, _) => self.terms(state, ctx).time_to_go_s,
+            (Stage2Mode::Explicit, _) => self.time_to_go_s(state, ctx) - self.terminal_freeze_s,
+            (Stage2Mode::Terminal, _) => self.time_to_go_s(state, ctx),
         }
     }
 
