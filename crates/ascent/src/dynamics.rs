@@ -66,24 +66,27 @@ pub mod budget {
 }
 
 /// The unit vector along a velocity, zero for a vehicle at rest (where the budget's projections
-/// vanish).
+/// vanish). One division: the budget's integrands only feed the budget's sums (outside the
+/// state and the error control), where the rounding of v · (1/|v|) against v / |v| is far
+/// below the quadrature's own error.
 #[inline(always)]
 fn unit_velocity(v: &Vector3<f64>) -> Vector3<f64> {
     let speed = v.norm();
     if speed == 0.0 {
         Vector3::zeros()
     } else {
-        v / speed
+        v * (1.0 / speed)
     }
 }
 
 /// Writes the budget's thrust integrands ([`budget`]) of a thrust `force` (N, PCI) on a mass
-/// `m` into `q`.
+/// `m` into `q`: |F|/m and (|F| − F·v̂)/m, with one division.
 #[inline(always)]
 fn thrust_integrands(q: &mut ode::Quadrature, force: &Vector3<f64>, m: f64, v_hat: &Vector3<f64>) {
-    let accel = force.norm() / m;
-    q[budget::THRUST_ACCELERATION] = accel;
-    q[budget::STEERING] = accel - force.dot(v_hat) / m;
+    let per_kg = 1.0 / m;
+    let magnitude = force.norm();
+    q[budget::THRUST_ACCELERATION] = magnitude * per_kg;
+    q[budget::STEERING] = (magnitude - force.dot(v_hat)) * per_kg;
 }
 
 /// The engines of the burning stage under a guidance law.
