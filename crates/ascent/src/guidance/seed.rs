@@ -189,25 +189,32 @@ pub struct SeedExplicit {
     notes: Vec<String>,
 }
 
-/// What the law needs of the body, the target and the engine, the same at every evaluation of
-/// a stage: the target speed v_des = √(μ / r_des), the surface gravity μ / R² and 1 / v_e.
-/// `start` latches them (a square root and three divisions fewer per evaluation, one of them
-/// on the chain each evaluation waits on: q = Du / v_e is Du · (1 / v_e)). An engine-out
-/// changes only the engine count, so only the thrust, which every evaluation reads from the
-/// stage: nothing latched goes stale.
+/// What the law needs of the body, the target and the engines, the same at every evaluation
+/// of a stage: the target speed v_des = √(μ / r_des), the surface gravity μ / R², 1 / v_e and
+/// v_e / F for the thrust F it was computed at. `start` latches them (a square root and four
+/// divisions fewer per evaluation, one of them on the chain each evaluation waits on:
+/// q = Du / v_e is Du · (1 / v_e)). An engine-out changes only the engine count, so only the
+/// thrust: every evaluation reads the thrust from the stage and uses the latched v_e / F only
+/// at that same thrust, so nothing latched goes stale.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct StageFigures {
     speed_m_s: f64,
     surface_gravity_m_s2: f64,
     per_exhaust_velocity_s_m: f64,
+    thrust_n: f64,
+    exhaust_velocity_per_thrust_s_kg: f64,
 }
 
 impl StageFigures {
     fn of(ctx: &FlightContext) -> StageFigures {
+        let stage = ctx.stage();
+        let ve = stage.exhaust_velocity_m_s();
         StageFigures {
             speed_m_s: ctx.target.speed_m_s(ctx.body),
             surface_gravity_m_s2: ctx.body.surface_gravity_m_s2(),
-            per_exhaust_velocity_s_m: 1.0 / ctx.stage().exhaust_velocity_m_s(),
+            per_exhaust_velocity_s_m: 1.0 / ve,
+            thrust_n: stage.thrust_n(),
+            exhaust_velocity_per_thrust_s_kg: ve / stage.thrust_n(),
         }
     }
 }
@@ -248,8 +255,15 @@ impl SeedExplicit {
     fn burn(&self, vertical: &Vertical, state: &State, ctx: &FlightContext) -> Burn {
         let stage = ctx.stage();
         let ve = stage.exhaust_velocity_m_s();
-        let tau_minus_t = ve * state.m / stage.thrust_n();
         let fixed = self.fixed(ctx);
+        // τ − t = v_e m / F, with v_e / F latched unless the thrust has changed since.
+        let thrust = stage.thrust_n();
+        let ve_per_thrust = if thrust == fixed.thrust_n {
+            fixed.exhaust_velocity_per_thrust_s_kg
+        } else {
+            ve / thrust
+        };
+        let tau_minus_t = state.m * ve_per_thrust;
         let du = fixed.speed_m_s - vertical.u;
         let q = du * fixed.per_exhaust_velocity_s_m;
         let p = 1.0 - (-q).exp();
@@ -279,19 +293,19 @@ impl SeedExplicit {
         let dr = ctx.target.altitude_m - alt;
         // Within a mode the law stays smooth: the switch to C = 0 happens at the freeze event,
         // not inside a step.
-        let c = match self.mode {
-            Stage2Mode::Explicit => (q - p) / (q - p - 0.5 * q * p),
+        let gain = match self.mode {
+            // C (Dr/Dt − w/2) with C = (q − p) / (q − p − q p / 2), as one division:
+            // (q − p)(Dr − w Dt / 2) / ((q − p − q p / 2) Dt).
+            Stage2Mode::Explicit => {
+                let k = q - p;
+                k * (dr - 0.5 * w * dt) / ((k - 0.5 * q * p) * dt)
+            }
+            // C = 0: the Dr/Dt term is absent, so a vanishing Dt never divides here.
             Stage2Mode::Terminal => 0.0,
         };
         // p1 = v_e Dt / (τ − t) = v_e p.
         let p1 = ve * p;
         let g = -self.fixed(ctx).surface_gravity_m_s2;
-        // With C = 0 the Dr/Dt term is absent, so a vanishing Dt never divides here.
-        let gain = if c == 0.0 {
-            0.0
-        } else {
-            c * (dr / dt - 0.5 * w)
-        };
         let p2 = dw - g * dt + gain;
         ExplicitTerms {
             time_to_go_s: dt,
@@ -317,12 +331,13 @@ impl Vertical {
     fn of(state: &State) -> Vertical {
         let r2 = state.r.norm_squared();
         let r_m = r2.sqrt();
+        let per_r = 1.0 / r_m;
         let vr = state.v.dot(&state.r);
         let u2 = state.v.norm_squared() - vr * vr / r2;
         Vertical {
             r_m,
-            r_hat: state.r * (1.0 / r_m),
-            w: vr / r_m,
+            r_hat: state.r * per_r,
+            w: vr * per_r,
             u: u2.max(0.0).sqrt(),
         }
     }
@@ -623,6 +638,40 @@ mod tests {
         let chi = p2.atan2(ve * p);
         let expected = chi.cos() * downrange_horizontal(&state.r, &ctx) + chi.sin() * frame.up;
         assert!((dir - expected).norm() < 1e-6);
+    }
+
+    #[test]
+    fn an_engine_out_after_start_is_felt_by_the_latched_law() {
+        // `start` latches figures at two RL-10B-2; an engine-out then flies the same law on one
+        // (it does not call `start` again): the time-to-go is p v_e m / F with the thrust of the
+        // one engine left, twice the two engines' at the same state, as a law that never
+        // latched computes it.
+        let m = seed_mission();
+        let frame = m.launch_frame();
+        let ctx = context(&m, &frame, 1);
+        let state = stage2_state(&ctx, 100e3, 3000.0);
+        let mut law = SeedExplicit::new(30.0);
+        assert_eq!(law.start(0.0, &state, &ctx), Transition::Continue);
+        let both = law.terms(&state, &ctx).time_to_go_s;
+        let one_out = m.vehicle.with_engines_lost(1, 1);
+        let after = FlightContext {
+            vehicle: &one_out,
+            ..ctx
+        };
+        let ve = 465.5_f64 * 9.806;
+        let v_des = (4.28283e13_f64 / (3396.19e3 + 200e3)).sqrt();
+        let p = 1.0 - (-(v_des - 3000.0) / ve).exp();
+        let dt = p * ve * state.m / 110_100.0;
+        let latched = law.terms(&state, &after);
+        assert!(
+            (latched.time_to_go_s - dt).abs() < 1e-9 * dt,
+            "{latched:?} vs {dt}"
+        );
+        assert!((latched.time_to_go_s - 2.0 * both).abs() < 1e-9 * dt);
+        let fresh = SeedExplicit::new(30.0).terms(&state, &after);
+        assert!((latched.time_to_go_s - fresh.time_to_go_s).abs() < 1e-12 * dt);
+        assert!((latched.p2 - fresh.p2).abs() < 1e-12 * fresh.p2.abs());
+        assert!((law.event_value(1, 0.0, &state, &after) - (dt - 30.0)).abs() < 1e-9 * dt);
     }
 
     #[test]
