@@ -103,6 +103,14 @@ impl PoweredFlight<'_> {
     /// engine is rated above its 100 % thrust).
     #[inline(always)]
     pub fn thrust(&self, t: f64, state: &State) -> (Vector3<f64>, f64, Steering) {
+        let (thrust, flow, steering) = self.thrust_magnitude(t, state);
+        (thrust * steering.direction, flow, steering)
+    }
+
+    /// [`PoweredFlight::thrust`] with the force as its magnitude (N): the force is that times
+    /// the steering's direction.
+    #[inline(always)]
+    fn thrust_magnitude(&self, t: f64, state: &State) -> (f64, f64, Steering) {
         let mut steering = self.guidance.steer(t, state, &self.ctx);
         let stage = self.ctx.stage();
         steering.throttle = steering
@@ -117,13 +125,13 @@ impl PoweredFlight<'_> {
             0.0
         };
         if stage.boosters.is_empty() {
-            let force = stage.thrust_at_n(pressure, steering.throttle) * steering.direction;
-            return (force, steering.throttle * stage.mass_flow_kg_s(), steering);
+            let thrust = stage.thrust_at_n(pressure, steering.throttle);
+            return (thrust, steering.throttle * stage.mass_flow_kg_s(), steering);
         }
         let (thrust, flow) = self.boosters(t, pressure);
-        let force = (stage.thrust_at_n(pressure, steering.throttle) + thrust) * steering.direction;
+        let thrust = stage.thrust_at_n(pressure, steering.throttle) + thrust;
         let flow = steering.throttle * stage.mass_flow_kg_s() + flow;
-        (force, flow, steering)
+        (thrust, flow, steering)
     }
 
     /// Thrust (N) and mass flow (kg/s) of the stage's attached booster groups at mission time
@@ -178,25 +186,38 @@ impl EquationsOfMotion<'_> {
     ) -> [f64; STATE_DIM] {
         let gravity = self.body.gravity(&state.r);
         let mut a = gravity;
-        let v_hat = quadrature.as_deref_mut().map(|q| {
-            let v_hat = unit_velocity(&state.v);
+        // The budget's v̂ and 1/m from one division, 1/(|v| m) (its integrands feed only the
+        // budget's sums, outside the state and the error control).
+        let projections = quadrature.as_deref_mut().map(|q| {
+            let speed = state.v.norm();
+            let (v_hat, per_kg) = if speed == 0.0 {
+                (Vector3::zeros(), 1.0 / state.m)
+            } else {
+                let k = 1.0 / (speed * state.m);
+                (state.v * (state.m * k), speed * k)
+            };
             *q = [0.0; ode::QUADRATURES];
             q[budget::GRAVITY_ALONG_VELOCITY] = gravity.dot(&v_hat);
-            v_hat
+            (v_hat, per_kg)
         });
         let mut mdot = 0.0;
-        if let Some((force, flow, _)) = self.thrust(t, state) {
+        if let Some((thrust, flow, steering)) =
+            self.powered.as_ref().map(|p| p.thrust_magnitude(t, state))
+        {
+            let force = thrust * steering.direction;
             a += force / state.m;
             mdot = flow;
-            if let (Some(q), Some(v_hat)) = (quadrature.as_deref_mut(), &v_hat) {
-                thrust_integrands(q, &force, state.m, v_hat);
+            if let (Some(q), Some((v_hat, per_kg))) = (quadrature.as_deref_mut(), &projections) {
+                // |F|/m and (|F| − F·v̂)/m with |F| the engines' thrust.
+                q[budget::THRUST_ACCELERATION] = thrust * per_kg;
+                q[budget::STEERING] = (thrust - force.dot(v_hat)) * per_kg;
             }
         }
         if let Some(drag) = &self.drag {
             let force = drag.force(self.body, state);
             a += force / state.m;
-            if let (Some(q), Some(v_hat)) = (quadrature, &v_hat) {
-                q[budget::DRAG_ALONG_VELOCITY] = force.dot(v_hat) / state.m;
+            if let (Some(q), Some((v_hat, per_kg))) = (quadrature, &projections) {
+                q[budget::DRAG_ALONG_VELOCITY] = force.dot(v_hat) * per_kg;
             }
         }
         derivative_vector(&state.v, &a, -mdot)
