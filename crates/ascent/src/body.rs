@@ -244,13 +244,15 @@ impl Body {
         if self.wind.is_still() {
             return Vector3::zeros();
         }
-        let w = self.wind.ned_m_s(self.altitude_m(r));
-        let rho = r.x.hypot(r.y);
-        if self.is_spherical() && rho > 0.0 {
+        let rho_squared = r.x * r.x + r.y * r.y;
+        if self.is_spherical() && rho_squared > 0.0 {
             // On a sphere the NED axes without trigonometry (the rigid body reads the wind at
             // every evaluation): east = (−y, x, 0)/ρ, north = (−z x, −z y, ρ²)/(ρ |r|),
-            // down = −r/|r|, the columns of `ned_rotation`'s transpose.
+            // down = −r/|r|, the columns of `ned_rotation`'s transpose; the height |r| − R
+            // from the same |r| (`altitude_m`'s on a sphere), ρ a square root, not `hypot`.
             let rn = r.norm();
+            let w = self.wind.ned_m_s(rn - self.equatorial_radius_m);
+            let rho = rho_squared.sqrt();
             let (east, north) = (w.y / rho, w.x / (rho * rn));
             return Vector3::new(
                 -east * r.y - north * r.z * r.x - w.z * r.x / rn,
@@ -258,6 +260,7 @@ impl Body {
                 north * rho * rho - w.z * r.z / rn,
             );
         }
+        let w = self.wind.ned_m_s(self.altitude_m(r));
         self.ned_rotation(r).transpose() * w
     }
 

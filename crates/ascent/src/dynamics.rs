@@ -280,19 +280,21 @@ impl EquationsOfMotion<'_> {
         force: &Vector3<f64>,
         direction: &Vector3<f64>,
     ) -> GimballedThrust {
-        let (command, roll) = Self::gimbal_command(control, view, props, force, direction);
-        Self::gimballed_at(&view.gimbal, props, force, command, roll)
+        let magnitude = force.norm();
+        let (command, roll) = Self::gimbal_command(control, view, props, magnitude, direction);
+        Self::gimballed_at(&view.gimbal, props, magnitude, command, roll)
     }
 
     /// The controller's gimbal command (pitch, yaw) (rad) and roll torque (N m) for a
-    /// controlled rigid body whose engines give `force` along the guidance's `direction`: they
-    /// depend on the attitude, the rates and the mass, not on the gimbal angles.
+    /// controlled rigid body whose engines give a thrust of `magnitude` (N) along the
+    /// guidance's `direction`: they depend on the attitude, the rates and the mass, not on the
+    /// gimbal angles.
     #[inline]
     fn gimbal_command(
         control: &AttitudeControl,
         view: &RigidView,
         props: &MassProperties,
-        force: &Vector3<f64>,
+        magnitude: f64,
         direction: &Vector3<f64>,
     ) -> ([f64; 2], f64) {
         let t = &props.tensor;
@@ -301,22 +303,21 @@ impl EquationsOfMotion<'_> {
             &view.to_body(direction),
             &view.omega,
             &inertia,
-            force.norm(),
+            magnitude,
             props.gimbal_arm_m,
         )
     }
 
-    /// The thrust of magnitude |`force`| along the engines at `gimbal` and its moment, with
-    /// the controller's `command` and `roll` torque.
+    /// The thrust of `magnitude` (N) along the engines at `gimbal` and its moment, with the
+    /// controller's `command` and `roll` torque.
     #[inline]
     fn gimballed_at(
         gimbal: &[f64; 2],
         props: &MassProperties,
-        force: &Vector3<f64>,
+        magnitude: f64,
         command: [f64; 2],
         roll: f64,
     ) -> GimballedThrust {
-        let magnitude = force.norm();
         let arm = props.gimbal_arm_m;
         let thrust_body = magnitude * thrust_direction_body(gimbal);
         // (−l, 0, 0) × T t_b, and the reaction-control roll torque.
@@ -481,11 +482,13 @@ impl EquationsOfMotion<'_> {
         if let Some((force, flow, steering)) = self.thrust(t, state) {
             let force = match &body.control {
                 Some(control) => {
+                    // |F| once for the controller's authority and the thrust along the engines.
+                    let magnitude = force.norm();
                     let (c, roll) =
-                        Self::gimbal_command(control, view, &props, &force, &steering.direction);
+                        Self::gimbal_command(control, view, &props, magnitude, &steering.direction);
                     solve(&c, &mut gimbal);
                     solved = true;
-                    let g = Self::gimballed_at(&gimbal, &props, &force, c, roll);
+                    let g = Self::gimballed_at(&gimbal, &props, magnitude, c, roll);
                     let along_engines = view.body_to_pci * g.thrust_body;
                     a += along_engines / state.m;
                     moment += g.moment;

@@ -72,11 +72,12 @@ impl RigidBody {
                 let span = s.mass_full_kg - s.mass_dry_kg;
                 let f = ((m - s.mass_dry_kg) / span).clamp(0.0, 1.0);
                 let (full, dry) = (s.inertia_full.tensor(), s.inertia_dry.tensor());
-                let tensor = dry + f * (full - dry);
+                let change = full - dry;
+                let tensor = dry + f * change;
                 MassProperties {
                     tensor,
-                    inverse: tensor.try_inverse().unwrap_or(*s.inertia_dry.inverse()),
-                    tensor_per_kg: (full - dry) / span,
+                    inverse: inverse_of(&tensor).unwrap_or(*s.inertia_dry.inverse()),
+                    tensor_per_kg: change / span,
                     gimbal_arm_m: s.gimbal_arm_dry_m
                         + f * (s.gimbal_arm_full_m - s.gimbal_arm_dry_m),
                 }
@@ -88,5 +89,55 @@ impl RigidBody {
                 gimbal_arm_m: 0.0,
             },
         }
+    }
+}
+
+/// The inverse of an interpolated inertia tensor, `None` if singular: for a diagonal tensor (the
+/// principal axes along the body axes, as for every axisymmetric stack) the reciprocals of the
+/// diagonal, three divisions instead of the general 3×3 cofactor inverse (which gives the same
+/// to rounding, its (m₂₂ m₃₃)/(m₁₁ m₂₂ m₃₃) against 1/m₁₁).
+#[inline]
+fn inverse_of(tensor: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let t = tensor;
+    let diagonal = t.m12 == 0.0
+        && t.m13 == 0.0
+        && t.m21 == 0.0
+        && t.m23 == 0.0
+        && t.m31 == 0.0
+        && t.m32 == 0.0;
+    if !diagonal {
+        return tensor.try_inverse();
+    }
+    let d = Vector3::new(t.m11, t.m22, t.m33);
+    if d.iter().any(|&x| x == 0.0) {
+        return None;
+    }
+    Some(Matrix3::from_diagonal(&d.map(|x| 1.0 / x)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_diagonal_inverse_is_the_general_one_to_rounding() {
+        // Against nalgebra's cofactor inverse, entry by entry to 2 ulps; off-diagonal tensors
+        // take the general inverse unchanged; a zero moment is singular.
+        for d in [[312369.0, 6979276.0, 6979276.0], [86681.5, 232487.25, 1e-3]] {
+            let t = Matrix3::from_diagonal(&Vector3::from(d));
+            let (fast, general) = (inverse_of(&t).unwrap(), t.try_inverse().unwrap());
+            for (a, b) in fast.iter().zip(general.iter()) {
+                assert!((a - b).abs() <= 2.0 * f64::EPSILON * b.abs(), "{a} {b}");
+            }
+            assert!((fast * t - Matrix3::identity()).abs().max() < 1e-15);
+        }
+        let mut t = Matrix3::from_diagonal(&Vector3::new(3.0, 5.0, 7.0));
+        t.m12 = 0.5;
+        t.m21 = 0.5;
+        assert_eq!(inverse_of(&t), t.try_inverse());
+        assert_eq!(
+            inverse_of(&Matrix3::from_diagonal(&Vector3::new(1.0, 0.0, 2.0))),
+            None
+        );
     }
 }
