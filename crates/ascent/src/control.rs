@@ -110,15 +110,80 @@ impl AeroMoments {
 /// Thrust direction in body axes for gimbal angles (pitch, yaw) (rad).
 #[inline]
 pub fn thrust_direction_body(gimbal: &[f64; 2]) -> Vector3<f64> {
-    let (sp, cp) = gimbal[0].sin_cos();
-    let (sy, cy) = gimbal[1].sin_cos();
+    let (sp, cp) = small_sin_cos(gimbal[0]);
+    let (sy, cy) = small_sin_cos(gimbal[1]);
     Vector3::new(cp * cy, -sy, sp * cy)
 }
 
 /// Pitch and yaw errors (rad) that turn the body x axis onto the direction `d_body` (body axes).
 #[inline]
 pub fn pointing_error(d_body: &Vector3<f64>) -> [f64; 2] {
-    [(-d_body.z).atan2(d_body.x), d_body.y.atan2(d_body.x)]
+    [
+        small_atan2(-d_body.z, d_body.x),
+        small_atan2(d_body.y, d_body.x),
+    ]
+}
+
+/// Below this (rad, or |y/x| for [`small_atan2`]) the truncated Taylor series of
+/// [`small_sin_cos`], [`small_tanh`] and [`small_atan2`] are exact to rounding. The rigid body evaluates the
+/// gimbal's sin/cos and the pointing error's atan2 pair at every right-hand side, with the
+/// angles there a few degrees (the gimbal within its limit, the body near the commanded
+/// direction): the series are a few multiply-adds against libm's 60 to 130 instructions a
+/// call, which they fall back to beyond.
+const SMALL_ANGLE: f64 = 0.125;
+
+/// sin x and cos x: for |x| ≤ [`SMALL_ANGLE`] their Taylor series to x¹¹ and x¹⁰ (the first
+/// terms left out, x¹³/13! and x¹²/12!, are below 10⁻¹⁹ of the result), else `f64::sin_cos`.
+#[inline]
+fn small_sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > SMALL_ANGLE || x.is_nan() {
+        return x.sin_cos();
+    }
+    let x2 = x * x;
+    let sin = x + x
+        * x2
+        * (-1.0 / 6.0
+            + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 - x2 / 39916800.0))));
+    let cos = 1.0
+        + x2 * (-0.5
+            + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 - x2 / 3628800.0))));
+    (sin, cos)
+}
+
+/// tanh x: for |x| ≤ [`SMALL_ANGLE`] its Taylor series to x¹⁵ (the coefficients
+/// 2²ⁿ (2²ⁿ − 1) B₂ₙ / (2n)!; the first left out, 6404582 x¹⁷ / 10854718875, is below 10⁻¹⁸ of
+/// the result), else `f64::tanh`. The controller's saturations and the actuator's rate take
+/// five per evaluation, their arguments small away from the limits.
+#[inline]
+fn small_tanh(x: f64) -> f64 {
+    if x.abs() > SMALL_ANGLE || x.is_nan() {
+        return x.tanh();
+    }
+    let x2 = x * x;
+    x + x
+        * x2
+        * (-1.0 / 3.0
+            + x2 * (2.0 / 15.0
+                + x2 * (-17.0 / 315.0
+                    + x2 * (62.0 / 2835.0
+                        + x2 * (-1382.0 / 155925.0
+                            + x2 * (21844.0 / 6081075.0 - x2 * 929569.0 / 638512875.0))))))
+}
+
+/// atan2(y, x): for x > 0 and |y| ≤ [`SMALL_ANGLE`] x the Taylor series of atan t, t = y/x,
+/// to t¹⁹ (t²¹/21 is below 10⁻¹⁸ of t), else `f64::atan2`.
+#[inline]
+fn small_atan2(y: f64, x: f64) -> f64 {
+    if !(x > 0.0 && y.abs() <= SMALL_ANGLE * x) {
+        return y.atan2(x);
+    }
+    let t = y / x;
+    let t2 = t * t;
+    let mut sum = -1.0 / 19.0;
+    for k in (1..9).rev() {
+        sum = 1.0 / f64::from(2 * k + 1) * if k % 2 == 0 { 1.0 } else { -1.0 } + t2 * sum;
+    }
+    t + t * t2 * sum
 }
 
 /// The angle between the body x axis and `d_body` (rad).
@@ -157,9 +222,9 @@ impl AttitudeControl {
             }
         };
         let limit = self.gimbal_limit_rad;
-        let hold = |x: f64| limit * (x / limit).tanh();
+        let hold = |x: f64| limit * small_tanh(x / limit);
         let roll = -self.roll_torque_n_m
-            * (inertia.x * 2.0 * zeta * wn * omega.x / self.roll_torque_n_m).tanh();
+            * small_tanh(inertia.x * 2.0 * zeta * wn * omega.x / self.roll_torque_n_m);
         ([hold(raw(m_pitch)), hold(raw(m_yaw))], roll)
     }
 
@@ -168,7 +233,7 @@ impl AttitudeControl {
     pub fn gimbal_rates(&self, command: &[f64; 2], gimbal: &[f64; 2]) -> [f64; 2] {
         let rho = self.gimbal_rate_rad_s;
         let tau = self.actuator_time_constant_s;
-        [0, 1].map(|i| rho * ((command[i] - gimbal[i]) / (tau * rho)).tanh())
+        [0, 1].map(|i| rho * small_tanh((command[i] - gimbal[i]) / (tau * rho)))
     }
 
     /// The gimbal angles of an implicit Runge–Kutta stage (`ode::System::imex_stage`): the
@@ -192,7 +257,7 @@ impl AttitudeControl {
             let (mut lo, mut hi) = (z - reach, z + reach);
             let mut d = ((z + k * c) / (1.0 + k)).max(lo).min(hi);
             for _ in 0..60 {
-                let th = ((c - d) / (tau * rho)).tanh();
+                let th = small_tanh((c - d) / (tau * rho));
                 let g = d - z - hg * rho * th;
                 if g > 0.0 {
                     hi = d;
@@ -221,6 +286,37 @@ impl AttitudeControl {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Distance in units in the last place of `b`.
+    fn ulps(a: f64, b: f64) -> f64 {
+        (a - b).abs() / (f64::EPSILON * b.abs().max(f64::MIN_POSITIVE))
+    }
+
+    #[test]
+    fn the_small_angle_series_are_libms_to_rounding() {
+        // Against libm over the series' range and past it (where they are libm's), both signs,
+        // to 2 ulps (the series' terms left out are below 1e-18 of the result).
+        let mut worst: f64 = 0.0;
+        for i in -1000..=1000 {
+            let x = 0.2 * f64::from(i) / 1000.0 + 1e-7;
+            let (s, c) = small_sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max(ulps(s, s0)).max(ulps(c, c0));
+            worst = worst.max(ulps(small_tanh(x), x.tanh()));
+            for r in [1.0, 0.3, 7e4] {
+                worst = worst.max(ulps(small_atan2(x * r, r), (x * r).atan2(r)));
+            }
+        }
+        assert!(worst <= 2.0, "{worst} ulps");
+        assert_eq!(small_sin_cos(0.0), (0.0, 1.0));
+        assert_eq!(small_tanh(0.0), 0.0);
+        assert_eq!(small_tanh(3.0), 3.0f64.tanh());
+        assert_eq!(small_atan2(0.0, 2.0), 0.0);
+        // Off the series' domain: libm's own values (negative x, large ratios, NaN).
+        assert_eq!(small_atan2(0.01, -1.0), 0.01f64.atan2(-1.0));
+        assert_eq!(small_atan2(3.0, 1.0), 3.0f64.atan2(1.0));
+        assert!(small_atan2(f64::NAN, 1.0).is_nan() && small_sin_cos(f64::NAN).0.is_nan());
+    }
 
     #[test]
     fn a_deflected_gimbal_turns_the_nose_the_right_way() {
