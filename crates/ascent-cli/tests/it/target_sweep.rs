@@ -33,7 +33,16 @@ fn target_finds_the_reference_pitch_and_writes_the_solved_scenario() {
 fn target_under_a_periapsis_constraint_ends_on_its_edge() {
     let v = json(&["target", "--min-periapsis-km", "197.5"]);
     assert!((v["periapsis_altitude_km"].as_f64().unwrap() - 197.5).abs() < 1e-6);
-    assert_eq!(v["feasible_pitch_max_deg"], v["pitch_deg"]);
+    // The pitch reported is the constraint's edge: where the SECO mass peaks inside the
+    // feasible range, the search's interior optimum and the edge lie within an ulp or so of
+    // each other, and which of the two has the larger mass in the last digit turns on the
+    // rounding of the flights. "On the edge" is a few ulp, not a bit pattern.
+    let edge = v["feasible_pitch_max_deg"].as_f64().unwrap();
+    let pitch = v["pitch_deg"].as_f64().unwrap();
+    assert!(
+        (pitch - edge).abs() <= 4.0 * f64::EPSILON * edge,
+        "pitch {pitch} vs the edge {edge}"
+    );
 }
 
 #[test]

@@ -266,7 +266,7 @@ impl SeedExplicit {
         let tau_minus_t = state.m * ve_per_thrust;
         let du = fixed.speed_m_s - vertical.u;
         let q = du * fixed.per_exhaust_velocity_s_m;
-        let p = 1.0 - (-q).exp();
+        let p = one_minus_exp_neg(q);
         Burn {
             ve,
             q,
@@ -313,6 +313,46 @@ impl SeedExplicit {
             p2,
         }
     }
+}
+
+/// The Taylor coefficients of (1 − e^(−q)) / q = Σₙ (−q)ⁿ / (n + 1)!, n = 0..17: each the
+/// correctly rounded 1/(n + 1)! (the factorials up to 18! are exact in f64).
+const ONE_MINUS_EXP_NEG: [f64; 18] = {
+    let mut c = [0.0; 18];
+    let mut factorial = 1.0;
+    let mut n = 0;
+    while n < 18 {
+        factorial *= (n + 1) as f64;
+        let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
+        c[n] = sign / factorial;
+        n += 1;
+    }
+    c
+};
+
+/// p = 1 − e^(−q), the burn's fraction of the time to τ. For |q| ≤ 1 (where the seed's
+/// law runs) its Taylor series to q¹⁸, q Σₙ (−q)ⁿ/(n + 1)! (truncation below 1/19! ≈ 8·10⁻¹⁸
+/// relative), by Estrin's scheme: inline products on q, q², q⁴, q⁸ and q¹⁶ instead of a call
+/// to `exp` on the chain of square roots and divisions each evaluation waits on. Within a few
+/// ulp of the exact value (1 − exp(−q) loses accuracy as q → 0); beyond |q| ≤ 1, 1 − exp(−q).
+#[inline(always)]
+fn one_minus_exp_neg(q: f64) -> f64 {
+    if q.abs() > 1.0 {
+        return 1.0 - (-q).exp();
+    }
+    let c = &ONE_MINUS_EXP_NEG;
+    let q2 = q * q;
+    let q4 = q2 * q2;
+    let q8 = q4 * q4;
+    let q16 = q8 * q8;
+    let a: [f64; 9] = core::array::from_fn(|k| c[2 * k] + c[2 * k + 1] * q);
+    let b0 = a[0] + a[1] * q2;
+    let b1 = a[2] + a[3] * q2;
+    let b2 = a[4] + a[5] * q2;
+    let b3 = a[6] + a[7] * q2;
+    let d0 = b0 + b1 * q4;
+    let d1 = b2 + b3 * q4;
+    q * ((d0 + d1 * q8) + a[8] * q16)
 }
 
 /// The local vertical of a state, computed once per evaluation: |r|, r̂, the vertical speed
@@ -475,6 +515,29 @@ mod tests {
     }
 
     #[test]
+    fn one_minus_exp_neg_is_expm1_within_a_few_ulp() {
+        // Reference: −expm1(−q), libm's accurate e^x − 1 (an independent evaluation).
+        for i in -2000..=2000 {
+            let q = f64::from(i) * 1e-3;
+            for q in [q, q * 1e-6, q + 0.5e-3] {
+                let got = one_minus_exp_neg(q);
+                let exact = -(-q).exp_m1();
+                let ulp = f64::EPSILON * exact.abs();
+                assert!(
+                    (got - exact).abs() <= 4.0 * ulp,
+                    "q = {q}: {got} vs {exact} ({} ulp)",
+                    (got - exact).abs() / ulp.max(f64::MIN_POSITIVE)
+                );
+            }
+        }
+        assert_eq!(one_minus_exp_neg(0.0), 0.0);
+        // Beyond |q| = 1 it is 1 − exp(−q) itself.
+        for q in [1.5_f64, -3.0, 20.0] {
+            assert_eq!(one_minus_exp_neg(q), 1.0 - (-q).exp());
+        }
+    }
+
+    #[test]
     fn ground_angle_is_measured_from_the_vertical() {
         let m = seed_mission();
         let frame = m.launch_frame();
@@ -618,7 +681,7 @@ mod tests {
         let ve = 465.5_f64 * 9.806; // the seed's g0
         let (mass, thrust) = (state.m, 2.0 * 110_100.0); // two RL-10B-2
         let q = 500.0 / ve;
-        let p = 1.0 - (-q).exp();
+        let p = one_minus_exp_neg(q);
         let dt = p * ve * mass / thrust;
         let c = (q - p) / (q - p - q * p / 2.0);
         let g0 = 4.28283e13 / (3396.19e3_f64 * 3396.19e3);
@@ -817,7 +880,7 @@ mod tests {
         };
         let ve = 465.5_f64 * 9.806;
         let q = 300.0 / ve;
-        let p = 1.0 - (-q).exp();
+        let p = one_minus_exp_neg(q);
         let dt = p * ve * state.m / (2.0 * 110_100.0);
         let c = (q - p) / (q - p - q * p / 2.0);
         let g0 = 4.28283e13 / (3396.19e3_f64 * 3396.19e3);
