@@ -334,9 +334,9 @@ mod tests {
         assert!(p > 0.0 && y > 0.0);
     }
 
-    #[test]
-    fn the_gimbal_stays_within_its_angle_and_rate_limits() {
-        let c = AttitudeControl {
+    /// A controller with ±4° (0.07 rad) and 0.17 rad/s gimbal limits and a 0.05 s lag.
+    fn small_vehicle_control() -> AttitudeControl {
+        AttitudeControl {
             bandwidth_rad_s: 1.0,
             damping: 0.7,
             gimbal_limit_rad: 0.07,
@@ -344,7 +344,12 @@ mod tests {
             actuator_time_constant_s: 0.05,
             roll_torque_n_m: 100.0,
             max_attitude_error_rad: 0.3,
-        };
+        }
+    }
+
+    #[test]
+    fn the_gimbal_stays_within_its_angle_and_rate_limits() {
+        let c = small_vehicle_control();
         let (cmd, roll) = c.command(
             &Vector3::new(0.0, 0.0, -1.0),
             &Vector3::new(5.0, 0.0, 0.0),
@@ -369,15 +374,7 @@ mod tests {
 
     #[test]
     fn the_implicit_gimbal_solves_its_stage_equation() {
-        let c = AttitudeControl {
-            bandwidth_rad_s: 1.0,
-            damping: 0.7,
-            gimbal_limit_rad: 0.07,
-            gimbal_rate_rad_s: 0.17,
-            actuator_time_constant_s: 0.05,
-            roll_torque_n_m: 100.0,
-            max_attitude_error_rad: 0.3,
-        };
+        let c = small_vehicle_control();
         // Linear (small error), rate-limited (large error) and step-size extremes, both signs of
         // the step: the residual δ − z − hγ δ̇(δ) is round-off.
         for (command, z) in [
