@@ -51,8 +51,10 @@ def test_a_flight_in_a_thread_lets_the_main_thread_count():
 
 
 def test_a_campaign_in_a_thread_lets_the_main_thread_count():
+    # 2,000 seed flights on one thread: about 0.3 s (400 took 0.075 s once the seed ascent
+    # got faster, too short for the gap test to mean anything).
     longest, duration, counts = longest_pause_while(
-        lambda: ascent.montecarlo(runs=400, seed=1, threads=1)
+        lambda: ascent.montecarlo(runs=2000, seed=1, threads=1)
     )
     assert duration > 0.1, duration
     assert longest < 0.5 * duration, (longest, duration)
