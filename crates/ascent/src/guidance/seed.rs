@@ -681,7 +681,7 @@ mod tests {
         let ve = 465.5_f64 * 9.806; // the seed's g0
         let (mass, thrust) = (state.m, 2.0 * 110_100.0); // two RL-10B-2
         let q = 500.0 / ve;
-        let p = one_minus_exp_neg(q);
+        let p = 1.0 - (-q).exp();
         let dt = p * ve * mass / thrust;
         let c = (q - p) / (q - p - q * p / 2.0);
         let g0 = 4.28283e13 / (3396.19e3_f64 * 3396.19e3);
@@ -880,7 +880,7 @@ mod tests {
         };
         let ve = 465.5_f64 * 9.806;
         let q = 300.0 / ve;
-        let p = one_minus_exp_neg(q);
+        let p = 1.0 - (-q).exp();
         let dt = p * ve * state.m / (2.0 * 110_100.0);
         let c = (q - p) / (q - p - q * p / 2.0);
         let g0 = 4.28283e13 / (3396.19e3_f64 * 3396.19e3);
