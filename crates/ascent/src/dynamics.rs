@@ -79,12 +79,16 @@ fn unit_velocity(v: &Vector3<f64>) -> Vector3<f64> {
     }
 }
 
-/// Writes the budget's thrust integrands ([`budget`]) of a thrust `force` (N, PCI) on a mass
-/// `m` into `q`: |F|/m and (|F| − F·v̂)/m, with one division.
+/// Writes the budget's thrust integrands ([`budget`]) of a thrust `force` (N, PCI) of
+/// magnitude `magnitude` (N) into `q`: |F|/m and (|F| − F·v̂)/m, with `per_kg` = 1/m.
 #[inline(always)]
-fn thrust_integrands(q: &mut ode::Quadrature, force: &Vector3<f64>, m: f64, v_hat: &Vector3<f64>) {
-    let per_kg = 1.0 / m;
-    let magnitude = force.norm();
+fn thrust_integrands(
+    q: &mut ode::Quadrature,
+    magnitude: f64,
+    force: &Vector3<f64>,
+    per_kg: f64,
+    v_hat: &Vector3<f64>,
+) {
     q[budget::THRUST_ACCELERATION] = magnitude * per_kg;
     q[budget::STEERING] = (magnitude - force.dot(v_hat)) * per_kg;
 }
@@ -208,9 +212,8 @@ impl EquationsOfMotion<'_> {
             a += force / state.m;
             mdot = flow;
             if let (Some(q), Some((v_hat, per_kg))) = (quadrature.as_deref_mut(), &projections) {
-                // |F|/m and (|F| − F·v̂)/m with |F| the engines' thrust.
-                q[budget::THRUST_ACCELERATION] = thrust * per_kg;
-                q[budget::STEERING] = (thrust - force.dot(v_hat)) * per_kg;
+                // |F| the engines' thrust.
+                thrust_integrands(q, thrust, &force, *per_kg, v_hat);
             }
         }
         if let Some(drag) = &self.drag {
@@ -502,7 +505,7 @@ impl EquationsOfMotion<'_> {
             };
             mdot = flow;
             if let (Some(q), Some(v_hat)) = (quadrature, &v_hat) {
-                thrust_integrands(q, &force, state.m, v_hat);
+                thrust_integrands(q, force.norm(), &force, 1.0 / state.m, v_hat);
             }
         }
         if !solved {
