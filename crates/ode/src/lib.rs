@@ -785,12 +785,7 @@ pub fn integrate<'s, const N: usize, S: System<N>>(
         if err > 1.0 {
             // Rejected: shrink (by at most 1/facmin; by exactly that for a non-finite trial).
             stats.rejected_steps += 1;
-            let shrink = if ctl.expo_reject == ctl.expo1 {
-                fac11
-            } else {
-                err.powf(ctl.expo_reject)
-            };
-            h /= (shrink / ctl.safe).min(ctl.facc1);
+            h /= (err.powf(ctl.expo_reject) / ctl.safe).min(ctl.facc1);
             reject = true;
             continue;
         }

@@ -369,6 +369,25 @@ fn scale(y: f64, y_new: f64, rtol: f64, atol: f64) -> f64 {
     atol + rtol * y.abs().max(y_new.abs())
 }
 
+/// The root-mean-square of the local error estimate `h e` scaled component by component
+/// (Hairer's norm of DOPRI5, ROS34PW2 and ARK4(3)6L; DOP853 combines two estimates).
+#[inline(always)]
+fn error_norm<const N: usize>(
+    h: f64,
+    e: &[f64; N],
+    y: &[f64; N],
+    y_new: &[f64; N],
+    rtol: f64,
+    atol: f64,
+) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..N {
+        let r = h * e[i] / scale(y[i], y_new[i], rtol, atol);
+        sum += r * r;
+    }
+    if N == 0 { 0.0 } else { (sum / N as f64).sqrt() }
+}
+
 /// Attempts the step `(t, y) → (t_new, y_new)` of length `h`, with `k[0] = f(t, y)` given.
 ///
 /// Returns the scaled error norm (≤ 1 means acceptable; `+∞` if anything was not finite). For
@@ -394,25 +413,19 @@ pub(crate) fn attempt<const N: usize, S: System<N> + ?Sized>(
                     *ei += d * v;
                 }
             }
-            let mut sum = 0.0;
-            for i in 0..N {
-                let r = h * e[i] / scale(y[i], y_new[i], rtol, atol);
-                sum += r * r;
-            }
-            if N == 0 { 0.0 } else { (sum / N as f64).sqrt() }
+            error_norm(h, &e, y, y_new, rtol, atol)
         }
         Method::Ros34pw2 => {
             rosenbrock_stages(system, t, y, h, (k, q), y_new);
-            let mut sum = 0.0;
-            for i in 0..N {
+            // The stages K_s carry h already.
+            let e: [f64; N] = std::array::from_fn(|i| {
                 let mut e = 0.0;
                 for s in 0..4 {
                     e += (ROS34PW2_B[s] - ROS34PW2_B_HAT[s]) * k[1 + s][i];
                 }
-                let r = e / scale(y[i], y_new[i], rtol, atol);
-                sum += r * r;
-            }
-            if N == 0 { 0.0 } else { (sum / N as f64).sqrt() }
+                e
+            });
+            error_norm(1.0, &e, y, y_new, rtol, atol)
         }
         Method::Dp5 => {
             stages!(
@@ -429,12 +442,7 @@ pub(crate) fn attempt<const N: usize, S: System<N> + ?Sized>(
             *y_new = combine!(y, h, DP5_A[6], k, [0, 1, 2, 3, 4, 5, 6]);
             evaluate!(system, t_new, y_new, k, 6, q, 6);
             let e = weighted!(DP5_E, k, [0, 1, 2, 3, 4, 5, 6]);
-            let mut sum = 0.0;
-            for i in 0..N {
-                let r = h * e[i] / scale(y[i], y_new[i], rtol, atol);
-                sum += r * r;
-            }
-            if N == 0 { 0.0 } else { (sum / N as f64).sqrt() }
+            error_norm(h, &e, y, y_new, rtol, atol)
         }
         Method::Dop853 => {
             stages!(
