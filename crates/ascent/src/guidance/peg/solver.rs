@@ -309,9 +309,10 @@ const CORRECTION_HISTORY: usize = 5;
 /// step from there has a miss of that size to remove, which one step does.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Corrections {
-    /// Mission time of the solve the history goes on from (s); NaN: none (no solve, or one
-    /// that the next solve does not follow on the next cycle).
-    anchor_s: f64,
+    /// Whether the next solve goes on from the solve that made this history (false: no
+    /// solve, or one that the next solve does not follow on the next cycle). When it does and
+    /// the history holds corrections, the latest is that solve's own.
+    anchored: bool,
     /// Mission times of the corrections, oldest first (s).
     epochs_s: [f64; CORRECTION_HISTORY],
     values: [Vector6<f64>; CORRECTION_HISTORY],
@@ -321,7 +322,7 @@ struct Corrections {
 impl Default for Corrections {
     fn default() -> Corrections {
         Corrections {
-            anchor_s: f64::NAN,
+            anchored: false,
             epochs_s: [0.0; CORRECTION_HISTORY],
             values: [Vector6::zeros(); CORRECTION_HISTORY],
             len: 0,
@@ -330,29 +331,29 @@ impl Default for Corrections {
 }
 
 impl Corrections {
-    /// A history that starts at a solve at `t`, with no correction yet: its own correction is
-    /// from a warm guess that was not refined, or it had none.
-    fn anchored(t: f64) -> Corrections {
+    /// A history that starts at a solve, with no correction yet: its own correction is from a
+    /// warm guess that was not refined, or it had none.
+    fn anchored() -> Corrections {
         Corrections {
-            anchor_s: t,
+            anchored: true,
             ..Corrections::default()
         }
     }
 
-    /// Whether the next solve follows on from the anchor.
+    /// Whether the next solve follows on from the solve that made this history.
     fn is_anchored(&self) -> bool {
-        self.anchor_s.is_finite()
+        self.anchored
     }
 
     fn forget(&mut self) {
-        self.anchor_s = f64::NAN;
+        self.anchored = false;
         self.len = 0;
     }
 
-    /// The history with the latest correction, if it is the anchor's, moved by `by`.
+    /// The history with its latest correction (the anchoring solve's own) moved by `by`.
     fn with_anchor_refined(&self, by: &Vector6<f64>) -> Corrections {
         let mut moved = *self;
-        if moved.len > 0 && moved.epochs_s[moved.len - 1] == moved.anchor_s {
+        if moved.anchored && moved.len > 0 {
             moved.values[moved.len - 1] += by;
         }
         moved
@@ -422,7 +423,7 @@ impl Corrections {
         next.epochs_s[next.len] = t;
         next.values[next.len] = correction;
         next.len += 1;
-        next.anchor_s = t;
+        next.anchored = true;
         next
     }
 }
@@ -703,7 +704,7 @@ pub fn solve(
                     );
                     h.pushed(t, correction)
                 }
-                _ => Corrections::anchored(t),
+                _ => Corrections::anchored(),
             };
         }
         if converged || better {
